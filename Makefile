@@ -8,7 +8,7 @@ CMAKE_FLAGS ?=
 # Debian packages the build needs (headers + libraries + tools).
 DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev \
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
-            libembree-dev libtbb-dev libgtest-dev libbenchmark-dev
+            libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev
 
 .PHONY: all deps build test demo bench format clean
 
@@ -35,15 +35,33 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# What `make demo` evaluates: the baselines on all 512 episodes of each ObjectNav set, the
+# map-based pipelines (slower: planning on their own maps) on DEMO_MAP_EPISODES of them, spread
+# evenly over scenes and classes, and the PointNav pipelines on the PointNav sets.
+DEMO_BASELINES    ?= oracle random forward-only
+DEMO_MAPPING      ?= beyond-oracle frontier
+DEMO_MAP_EPISODES ?= 128
+DEMO_POINTNAV     ?= exchangeable
+DEMO_SETS         := set0 set1 set2 set3
+
 demo: build
 	$(BEYOND) gen-scenes --out datasets/demo --count 6 --train 2 --seed $(SEED)
 	$(BEYOND) scene-stats --scenes datasets/demo
 	$(BEYOND) gen-episodes --scenes datasets/demo --split test --spec episodes/specs/demo.json --out episodes/demo --seed $(SEED)
+	$(BEYOND) gen-episodes --task pointnav --per-set 32 --scenes datasets/demo --split test --spec episodes/specs/demo.json --out episodes/demo-pointnav --seed $(SEED)
 	$(BEYOND) info episodes/demo/set0
-	@for p in oracle random forward-only; do for s in set0 set1 set2 set3; do \
-	  rm -rf runs/demo/$$p-$$s; \
-	  $(BEYOND) -q eval --episodes episodes/demo/$$s --pipeline $$p --out runs/demo/$$p-$$s --scenes-dir datasets --seed $(SEED) || exit 1; \
+	@rm -rf runs/demo
+	@for p in $(DEMO_BASELINES) $(DEMO_MAPPING); do for s in $(DEMO_SETS); do \
+	  max=0; case " $(DEMO_MAPPING) " in *" $$p "*) max=$(DEMO_MAP_EPISODES);; esac; \
+	  echo "eval $$p $$s"; \
+	  $(BEYOND) -q eval --episodes episodes/demo/$$s --pipeline $$p --out runs/demo/$$p-$$s --scenes-dir datasets --seed $(SEED) --max-episodes $$max --record trajectories || exit 1; \
 	done; done
+	@for p in $(DEMO_POINTNAV); do for s in $(DEMO_SETS); do \
+	  echo "eval $$p $$s (pointnav)"; \
+	  $(BEYOND) -q eval --episodes episodes/demo-pointnav/$$s --pipeline $$p --out runs/demo/$$p-$$s --scenes-dir datasets --seed $(SEED) --record trajectories || exit 1; \
+	done; done
+	$(BEYOND) report --runs runs/demo --out reports/demo --thresholds reports/demo-thresholds.json
+	@echo "report: reports/demo/index.html"
 
 bench: build
 	@ls $(BUILD)/bench/bench_* >/dev/null 2>&1 && for b in $(BUILD)/bench/bench_*; do $$b; done || echo "no benchmarks built"

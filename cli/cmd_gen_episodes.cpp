@@ -1,4 +1,5 @@
-// beyond gen-episodes: distance-binned ObjectNav episode sets (Habitat format) from scene meshes.
+// beyond gen-episodes: distance-binned ObjectNav or PointNav episode sets (Habitat format) from
+// scene meshes.
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
@@ -18,12 +19,31 @@ struct Options {
   int threads = 0;
   bool json_out = false;
   std::string method = "exact";
+  std::string task = "objectnav";
+  int per_set = 0;
+  int starts_per_goal = 0;
 };
 
 int run(const Options& o) {
   using namespace beyond;
   EpisodeSpec spec = EpisodeSpec::from_json_file(o.spec);
-  if (o.per_class > 0) spec.episodes_per_class = o.per_class;
+  if (o.task != "objectnav" && o.task != "pointnav")
+    throw UsageError("--task must be objectnav or pointnav, not \"" + o.task + "\"");
+  spec.task = o.task;
+  if (o.task == "pointnav") {
+    // Per-class counts mean nothing for point goals: --per-set wins, else --per-class is read as
+    // "episodes per set and scene", else the spec's episodes_per_set (0: classes x per class).
+    if (o.per_set > 0)
+      spec.episodes_per_set = o.per_set;
+    else if (o.per_class > 0)
+      spec.episodes_per_set = o.per_class;
+    if (o.starts_per_goal > 0) spec.starts_per_goal = o.starts_per_goal;
+  } else {
+    if (o.per_set > 0 || o.starts_per_goal > 0)
+      throw UsageError("--per-set and --starts-per-goal are for --task pointnav");
+    if (o.per_class > 0) spec.episodes_per_class = o.per_class;
+  }
+  spec.validate(o.spec);
   GenerateOptions g;
   g.seed = o.seed;
   g.threads = o.threads;
@@ -39,9 +59,15 @@ int run(const Options& o) {
   else if (o.method != "exact")
     throw UsageError("--method must be exact or detour, not \"" + o.method + "\"");
   const std::vector<fs::path> scenes = list_scenes_in_split(o.scenes, o.split);
-  log_info("gen-episodes: " + std::to_string(scenes.size()) + " scene(s), " +
-           std::to_string(spec.bins.size()) + " set(s) x " + std::to_string(spec.classes.size()) +
-           " class(es) x " + std::to_string(spec.episodes_per_class) + " episodes");
+  if (spec.task == "pointnav")
+    log_info("gen-episodes pointnav: " + std::to_string(scenes.size()) + " scene(s), " +
+             std::to_string(spec.bins.size()) + " set(s) x " +
+             std::to_string(spec.pointnav_episodes_per_set()) + " episodes, " +
+             std::to_string(spec.starts_per_goal) + " per goal point");
+  else
+    log_info("gen-episodes: " + std::to_string(scenes.size()) + " scene(s), " +
+             std::to_string(spec.bins.size()) + " set(s) x " + std::to_string(spec.classes.size()) +
+             " class(es) x " + std::to_string(spec.episodes_per_class) + " episodes");
   const GeneratedSets sets = generate_episode_sets(scenes, spec, g);
   write_episode_sets(sets, spec, o.out);
   const GenerationSummary& s = sets.summary;
@@ -55,6 +81,11 @@ int run(const Options& o) {
                   << obj.category << "): " << to_string(obj.verdict) << "\n";
     std::cout << s.episodes() << " of " << s.requested() << " episodes in "
               << fmt_seconds(s.seconds) << " -> " << o.out << "\n";
+    if (spec.task == "pointnav") {
+      uint64_t goals = 0;
+      for (const auto& c : s.cells) goals += c.goals;
+      std::cout << goals << " goal points drawn (one geodesic field each)\n";
+    }
   }
   for (const auto& c : s.cells)
     if (c.generated < c.requested)
@@ -67,7 +98,8 @@ int run(const Options& o) {
 
 BEYOND_COMMAND(
     gen_episodes, "gen-episodes",
-    "Generate distance-binned ObjectNav episode sets (Habitat json.gz) from scene meshes",
+    "Generate distance-binned ObjectNav or PointNav episode sets (Habitat json.gz) from scene "
+    "meshes",
     [](CLI::App& sub) {
       auto o = std::make_shared<Options>();
       sub.add_option("--scenes", o->scenes, "A scene file or a dataset folder")->required();
@@ -75,9 +107,23 @@ BEYOND_COMMAND(
           ->required();
       sub.add_option("--out", o->out, "Output folder: one Habitat split per set")->required();
       sub.add_option("--seed", o->seed, "Random seed")->capture_default_str();
+      sub.add_option("--task", o->task,
+                     "objectnav, or pointnav: Habitat PointNav sets with the spec's bins and "
+                     "Habitat's PointNav rules (same floor, island radius, ratio filter); the "
+                     "spec's classes are ignored")
+          ->capture_default_str();
       sub.add_option("--per-class", o->per_class,
-                     "Episodes per class, set and scene (overrides the spec)")
+                     "ObjectNav: episodes per class, set and scene (overrides the spec). "
+                     "PointNav: episodes per set and scene, unless --per-set is given")
           ->check(CLI::Range(1, 1000000));
+      sub.add_option("--per-set", o->per_set,
+                     "PointNav: episodes per set and scene (default: the spec's episodes_per_set, "
+                     "or classes x episodes_per_class, the size of the ObjectNav set)")
+          ->check(CLI::Range(1, 100000000));
+      sub.add_option("--starts-per-goal", o->starts_per_goal,
+                     "PointNav: episodes sharing one goal point (one geodesic field each; "
+                     "default: the spec's starts_per_goal, 8)")
+          ->check(CLI::Range(1, 100000));
       sub.add_option("--threads", o->threads, "Worker threads (0 = all cores)")
           ->check(CLI::Range(0, 1024));
       sub.add_option("--split", o->split, "Scenes of this manifest split (test, train, all)")

@@ -24,3 +24,10 @@ foreach(module core scene nav render task episodes mapping agents learn eval rep
     gtest_discover_tests(test_${module} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The CI regression gate: the pipelines of .ci/gate_pipelines on a small fixed episode set of the
+# demo scenes, checked against the committed thresholds .ci/thresholds.json by
+# `beyond report --thresholds` (exit 1 on a violated threshold fails the test).
+add_test(NAME ci_gate COMMAND bash ${CMAKE_SOURCE_DIR}/.ci/gate.sh $<TARGET_FILE:beyond>
+                              ${CMAKE_BINARY_DIR}/ci_gate)
+set_tests_properties(ci_gate PROPERTIES TIMEOUT 1200)

@@ -1,1 +1,1 @@
-beyond_module(agents DEPS beyond::task beyond::render)
+beyond_module(agents DEPS beyond::task beyond::render beyond::mapping)

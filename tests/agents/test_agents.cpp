@@ -13,7 +13,10 @@ using namespace beyond;
 namespace {
 
 std::vector<Action> run_actions(Agent& agent, uint64_t seed, int n) {
-  agent.reset({"chair", sensor_preset("fast"), ActionSpec{}}, seed);
+  EpisodeInfo info;
+  info.target_category = "chair";
+  info.sensor = sensor_preset("fast");
+  agent.reset(info, seed);
   std::vector<Action> out;
   Frame frame;
   for (int i = 0; i < n; ++i) {

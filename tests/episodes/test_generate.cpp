@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "../common/generation.hpp"
 #include "../common/test_scenes.hpp"
 
 using namespace beyond;
@@ -46,42 +47,20 @@ Scene two_rooms() {
 }
 
 EpisodeSpec small_spec(int per_class) {
-  return EpisodeSpec::from_json(json::parse(R"({
-        "classes": ["chair", "bed", "tv"], "episodes_per_class": )" +
-                                            std::to_string(per_class) + R"(, "max_retries": 500,
-        "bins": [
-          {"name": "near", "geodesic_min": 1, "geodesic_max": 2},
-          {"name": "mid", "geodesic_min": 2, "geodesic_max": 4, "min_ratio": 1.1},
-          {"name": "far", "geodesic_min": 40, "geodesic_max": 60},
-          {"name": "all", "geodesic_min": 0.5, "geodesic_max": 20, "stop_must_fail": true, "group": "x"}
-        ]})"),
-                                "small-spec");
+  json j = json::parse(R"({"classes": ["chair", "bed", "tv"], "max_retries": 500})");
+  j["episodes_per_class"] = per_class;
+  j["bins"] = test::four_test_bins();
+  return EpisodeSpec::from_json(j, "small-spec");
 }
 
-struct Fixture {
-  fs::path dir;
-  fs::path scene_path;
-  Fixture() {
-    dir = fs::temp_directory_path() / ("beyond_gen_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    save_scene(two_rooms(), dir / "scenes");
-    scene_path = dir / "scenes" / "two_rooms.glb";
-  }
-  ~Fixture() { fs::remove_all(dir); }
-};
-
-const Fixture& fixture() {
-  static Fixture f;
+const test::SavedScene& fixture() {
+  static const test::SavedScene f(two_rooms(), "beyond_gen");
   return f;
 }
 
 GeneratedSets generate(int threads, int per_class = 24, uint64_t seed = 7) {
-  GenerateOptions o;
-  o.seed = seed;
-  o.threads = threads;
-  o.progress = false;
-  o.scene_prefix = "scenes";
-  return generate_episode_sets({fixture().scene_path}, small_spec(per_class), o);
+  return generate_episode_sets({fixture().scene_path}, small_spec(per_class),
+                               test::quiet_generate_options(threads, seed));
 }
 
 const CellReport& cell(const GenerationSummary& s, const std::string& bin, const std::string& cls) {

@@ -3,45 +3,42 @@
 #include <beyond/eval/runner.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/procgen.hpp>
+#include <beyond/task/habitat_io.hpp>
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <set>
+
+#include <fcntl.h>
+
+#include "../common/generation.hpp"
 
 using namespace beyond;
 
 namespace {
 
-/// A small generated house and 4 episodes per class on set0 / set1, in a temp dir.
+/// A small generated house and 4 episodes per class on set0 / set1 / set2, in a temp dir.
 struct Fixture {
   fs::path dir;
   Fixture() {
     dir = fs::temp_directory_path() / ("beyond_eval_" + std::to_string(::getpid()));
     fs::remove_all(dir);
-    HouseSettings hs;
-    hs.min_rooms = 8;
-    hs.max_rooms = 9;
-    hs.min_area_m2 = 120.f;
-    hs.max_area_m2 = 180.f;
-    hs.min_objects = 30;
-    hs.max_objects = 60;
-    save_scene(generate_house("house_t", 3, hs), dir / "scenes");
-    const EpisodeSpec spec = EpisodeSpec::from_json(json::parse(R"({
-        "classes": ["chair", "bed", "potted plant", "couch"], "episodes_per_class": 4,
-        "max_retries": 500,
-        "bins": [{"name": "set0", "geodesic_min": 1, "geodesic_max": 2},
-                 {"name": "set1", "geodesic_min": 2, "geodesic_max": 4, "min_ratio": 1.1}]})"),
-                                                    "tiny-spec");
-    GenerateOptions g;
-    g.seed = 5;
-    g.threads = 2;
-    g.cache_dir = dir / "cache";
-    g.scene_prefix = "scenes";
-    g.progress = false;
+    save_scene(generate_house("house_t", 3, test::small_house_settings(120.f, 30, 60)),
+               dir / "scenes");
+    json j = json::parse(R"({"classes": ["chair", "bed", "potted plant", "couch"],
+                             "episodes_per_class": 4, "max_retries": 500})");
+    j["bins"] = test::demo_sets_bins();
+    const EpisodeSpec spec = EpisodeSpec::from_json(j, "tiny-spec");
+    const GenerateOptions g = test::quiet_generate_options(2, 5, "scenes", dir / "cache");
     write_episode_sets(generate_episode_sets({dir / "scenes" / "house_t.glb"}, spec, g), spec,
                        dir / "episodes");
   }
@@ -79,23 +76,30 @@ std::vector<std::string> sorted_lines(const fs::path& run) {
 }  // namespace
 
 TEST(Eval, OracleSucceedsOnGeneratedEpisodes) {
-  for (const char* set : {"set0", "set1"}) {
+  for (const char* set : {"set0", "set1", "set2"}) {
     EvalOptions o = options(std::string("oracle_") + set, "oracle", set);
     o.threads = 2;
     const EvalSummary s = run_eval(o);
     const auto records = read_results(o.out_dir / "results.jsonl");
     ASSERT_GE(records.size(), 8u) << set;
     EXPECT_EQ(static_cast<int>(records.size()), s.ran);
-    int valid = 0;
+    int valid = 0, seen = 0;
     double success = 0;
     for (const auto& r : records) {
       EXPECT_EQ(r["bin"], set);
+      EXPECT_EQ(r["task"], "objectnav");
+      // FTO comes from the rendered semantic frames: an index of an observation, or -1.
+      const int fto = r["fto"].get<int>();
+      EXPECT_GE(fto, -1);
+      EXPECT_LE(fto, r["steps"].get<int>());
+      seen += fto >= 0 ? 1 : 0;
       if (!r["valid"].get<bool>()) continue;
       ++valid;
       success += r["success"].get<double>();
     }
     ASSERT_GT(valid, 0);
     EXPECT_GE(success / valid, 0.95) << set;
+    EXPECT_GT(seen, 0) << set;  // the oracle walks up to its targets: it sees some
     const SummaryRow& all = s.rows.back();
     EXPECT_EQ(all.bin, "all");
     EXPECT_NEAR(all.success, success / valid, 1e-12);
@@ -161,6 +165,23 @@ TEST(Eval, ShardsMakeTheFullRun) {
   EXPECT_THROW(parse_shard("a/2"), UsageError);
 }
 
+TEST(Eval, MaxEpisodesSpreadsOverClasses) {
+  // set0 has 4 episodes of each of 4 classes; 4 episodes must not all be of the first class.
+  EvalOptions o = options("max_spread");
+  o.max_episodes = 4;
+  run_eval(o);
+  const auto lines = read_results(o.out_dir / "results.jsonl");
+  ASSERT_EQ(lines.size(), 4u);
+  std::set<std::string> categories;
+  for (const auto& l : lines) categories.insert(l["category"].get<std::string>());
+  EXPECT_GE(categories.size(), 3u);
+  // The same subset on a rerun (deterministic), and a subset of the full run's lines.
+  EvalOptions again = options("max_spread_again");
+  again.max_episodes = 4;
+  run_eval(again);
+  EXPECT_EQ(sorted_lines(o.out_dir), sorted_lines(again.out_dir));
+}
+
 TEST(Eval, ResumeRefusesAnotherPipeline) {
   EvalOptions a = options("refuse");
   run_eval(a);
@@ -224,6 +245,370 @@ TEST(Eval, MissingSceneIsAnInputErrorAndWritesNothing) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("scenes/house_t.glb"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out_dir));
+}
+
+// ---------------------------------------------------------------------------------------------
+// What the runner gives the agent, PointNav, actuation noise, trajectories.
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Counts what an agent saw against the ground truth; follows the oracle.
+struct Checks {
+  std::atomic<int> episodes{0}, observations{0}, bad_info{0}, bad_gps{0}, bad_goal{0};
+  std::atomic<int> target_labelled{0};
+  std::string task = "objectnav";
+  double success_distance = 0.1;
+  /// PointNav: the goal of each episode id (world).
+  std::map<std::string, Vec3d> goals;
+};
+
+class CheckingAgent : public Agent {
+ public:
+  explicit CheckingAgent(Checks& c) : c_(c) {}
+  void reset(const EpisodeInfo& info, uint64_t) override {
+    ++c_.episodes;
+    info_ = info;
+    if (info.task != c_.task || info.success_distance != c_.success_distance ||
+        info.semantic_labels == nullptr ||
+        info.target_labels.size() != info.semantic_labels->size() || info.sensor.width != 128 ||
+        info.actions != ActionSpec{})
+      ++c_.bad_info;
+    if (info.task == "objectnav") {
+      if (info.target_category.empty()) ++c_.bad_info;
+      // The label named like the target category is marked (others may map onto it too).
+      bool any = false;
+      for (size_t i = 0; info.semantic_labels != nullptr && i < info.target_labels.size(); ++i) {
+        if (info.target_labels[i]) any = true;
+        if ((*info.semantic_labels)[i] == info.target_category && !info.target_labels[i])
+          ++c_.bad_info;
+      }
+      if (any) ++c_.target_labelled;
+    } else if (!info.target_category.empty()) {
+      ++c_.bad_info;
+    }
+  }
+  Action act(const Observation& obs) override {
+    ++c_.observations;
+    const PrivilegedHandle& h = *obs.privileged;
+    const EpisodicPose want = episodic_pose(h.start(), h.pose());
+    const EpisodicPose& got = obs.gps_compass;
+    if (got.x != want.x || got.y != want.y || got.z != want.z || got.yaw != want.yaw) ++c_.bad_gps;
+    if (obs.step == 0 && (got.x != 0 || got.z != 0 || got.yaw != 0)) ++c_.bad_gps;
+    // The start frame, independently: forward is -z, right is +x.
+    const Vec3d d = (h.pose().position - h.start().position).cast<double>();
+    const Vec3d fwd = h.start().forward(),
+                right(std::cos(h.start().yaw), 0, -std::sin(h.start().yaw));
+    if (std::abs(d.dot(fwd) + got.z) > 1e-5 || std::abs(d.dot(right) - got.x) > 1e-5) ++c_.bad_gps;
+    if (info_.task == "pointnav") {
+      if (!obs.point_goal) {
+        ++c_.bad_goal;
+      } else {
+        const Vec3d world = from_start_frame(h.start(), *obs.point_goal);
+        // The goal in the start frame, and its distance from the agent as the GPS sees it.
+        bool near_one = false;
+        for (const auto& [id, g] : c_.goals) near_one = near_one || (world - g).norm() < 1e-5;
+        if (!near_one) ++c_.bad_goal;
+      }
+    } else if (obs.point_goal) {
+      ++c_.bad_goal;
+    }
+    return h.best_next_action();
+  }
+  bool needs_privileged() const override { return true; }
+
+ private:
+  Checks& c_;
+  EpisodeInfo info_;
+};
+
+/// A PointNav dataset from the fixture's set0: each episode's goal is the first view point of its
+/// category's first goal object, so the episodes of one category share a goal point.
+fs::path pointnav_episodes() {
+  const Fixture& f = fixture();
+  const fs::path out = f.dir / "episodes" / "pointnav";
+  static bool written = false;
+  if (written) return out;
+  const EpisodeDataset obj = read_dataset(f.dir / "episodes" / "set0");
+  EpisodeDataset d;
+  d.task = EpisodeDataset::Task::PointNav;
+  for (const Episode& e : obj.episodes) {
+    const auto* goals = obj.goals_for(e);
+    if (goals == nullptr || goals->empty() || goals->front().view_points.empty()) continue;
+    Episode p = e;
+    p.object_category.clear();
+    PointGoal g;
+    g.position = goals->front().view_points.front().position;
+    g.radius = 0.2;
+    p.goals = {g};
+    d.episodes.push_back(p);
+  }
+  write_dataset(d, out, "pointnav", DatasetLayout::Split);
+  written = true;
+  return out;
+}
+
+std::vector<std::string> lines_without(const fs::path& run, const char* key) {
+  std::vector<std::string> out;
+  for (auto r : read_results(run / "results.jsonl")) {
+    r.erase(key);
+    out.push_back(r.dump());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST(Eval, AgentGetsGpsCompassAndEpisodeInfo) {
+  Checks c;
+  EvalOptions o = options("checks", "oracle");
+  o.threads = 2;
+  o.agent_factory = [&c](const PipelinePreset&) { return std::make_unique<CheckingAgent>(c); };
+  const EvalSummary s = run_eval(o);
+  EXPECT_EQ(s.task, "objectnav");
+  EXPECT_GT(c.episodes.load(), 0);
+  EXPECT_GT(c.observations.load(), c.episodes.load());
+  EXPECT_EQ(c.bad_info.load(), 0);
+  EXPECT_EQ(c.bad_gps.load(), 0);
+  EXPECT_EQ(c.bad_goal.load(), 0);
+  EXPECT_EQ(c.target_labelled.load(), c.episodes.load());
+  // The same agent through the factory and through make_agent: the oracle's results.
+  EvalOptions plain = options("checks_plain", "oracle");
+  run_eval(plain);
+  EXPECT_EQ(sorted_lines(o.out_dir), sorted_lines(plain.out_dir));
+  // A factory agent that needs privileges the preset does not grant is refused.
+  EvalOptions refused = options("checks_refused", "random");
+  refused.agent_factory = o.agent_factory;
+  EXPECT_THROW(run_eval(refused), UsageError);
+  EXPECT_FALSE(fs::exists(refused.out_dir));
+}
+
+TEST(Eval, PointNavEpisodesRunPointNav) {
+  const fs::path eps = pointnav_episodes();
+  ASSERT_EQ(read_dataset(eps).task, EpisodeDataset::Task::PointNav);
+  Checks c;
+  c.task = "pointnav";
+  c.success_distance = 0.2;
+  for (const Episode& e : read_dataset(eps).episodes) c.goals[e.episode_id] = e.goals[0].position;
+  EvalOptions o = options("pointnav_oracle", "oracle");
+  o.episodes = eps;
+  o.threads = 2;
+  o.agent_factory = [&c](const PipelinePreset&) { return std::make_unique<CheckingAgent>(c); };
+  const EvalSummary s = run_eval(o);
+  EXPECT_EQ(s.task, "pointnav");
+  EXPECT_EQ(c.bad_info.load(), 0);
+  EXPECT_EQ(c.bad_gps.load(), 0);
+  EXPECT_EQ(c.bad_goal.load(), 0);
+  const auto records = read_results(o.out_dir / "results.jsonl");
+  ASSERT_GE(records.size(), 8u);
+  int valid = 0;
+  double success = 0;
+  for (const auto& r : records) {
+    EXPECT_EQ(r["task"], "pointnav");
+    EXPECT_EQ(r["category"], "");
+    EXPECT_EQ(r["fto"], -1);
+    if (!r["valid"].get<bool>()) continue;
+    ++valid;
+    success += r["success"].get<double>();
+    // Success at 0.2 m: the oracle stops within it.
+    if (r["success"] == 1.0) {
+      EXPECT_LT(r["distance_to_goal"].get<double>(), 0.2);
+    }
+  }
+  ASSERT_GT(valid, 0);
+  EXPECT_GE(success / valid, 0.95);
+  // Deterministic across thread counts, with the shared field cache.
+  EvalOptions t1 = options("pointnav_t1", "random"), t2 = options("pointnav_t2", "random");
+  t1.episodes = t2.episodes = eps;
+  t2.threads = 2;
+  run_eval(t1);
+  run_eval(t2);
+  EXPECT_EQ(sorted_lines(t1.out_dir), sorted_lines(t2.out_dir));
+}
+
+TEST(Eval, ActuationNoiseIsSeededPerEpisode) {
+  auto with_noise = [](const std::string& run, double sigma) {
+    EvalOptions o = options(run, "random");
+    o.pipeline = pipeline_from_json(
+        json{{"agent", "random"},
+             {"actuation",
+              {{"forward_sigma", sigma}, {"drift_sigma_deg", 20 * sigma}, {"turn_sigma_deg", 0}}}},
+        "noise-preset");
+    return o;
+  };
+  EvalOptions a = with_noise("noise_t1", 0.2), b = with_noise("noise_t2", 0.2);
+  b.threads = 2;
+  run_eval(a);
+  run_eval(b);
+  EXPECT_EQ(sorted_lines(a.out_dir), sorted_lines(b.out_dir));
+  // Noise changes the outcome; zero noise is exactly the noiseless run.
+  EvalOptions plain = options("noise_plain", "random");
+  EvalOptions zero = with_noise("noise_zero", 0.0);
+  run_eval(plain);
+  run_eval(zero);
+  EXPECT_EQ(sorted_lines(zero.out_dir), sorted_lines(plain.out_dir));
+  EXPECT_NE(sorted_lines(a.out_dir), sorted_lines(plain.out_dir));
+  // The noise is part of the fingerprint: a noisy run does not resume a noiseless one.
+  EvalOptions mix = with_noise("noise_plain", 0.2);
+  mix.resume = true;
+  EXPECT_THROW(run_eval(mix), UsageError);
+}
+
+TEST(Eval, RecordTrajectories) {
+  EvalOptions o = options("traj", "oracle");
+  o.threads = 2;
+  o.record_trajectories = true;
+  run_eval(o);
+  const auto records = read_results(o.out_dir / "results.jsonl");
+  ASSERT_FALSE(records.empty());
+  const double turn = 30.0 * kPi / 180.0;
+  for (const auto& r : records) {
+    ASSERT_TRUE(r.contains("trajectory")) << r.dump();
+    const auto& t = r["trajectory"];
+    const auto& pos = t["positions"];
+    const auto& yaws = t["yaws"];
+    const auto& acts = t["actions"];
+    const size_t steps = r["steps"].get<size_t>();
+    ASSERT_EQ(acts.size(), steps);
+    ASSERT_EQ(pos.size(), steps + 1);
+    ASSERT_EQ(yaws.size(), steps + 1);
+    if (r["stop_called"].get<bool>()) {
+      EXPECT_EQ(acts.back(), 0);
+    }
+    double length = 0;
+    for (size_t i = 0; i < steps; ++i) {
+      const Vec3d p0(pos[i][0].get<double>(), pos[i][1].get<double>(), pos[i][2].get<double>());
+      const Vec3d p1(pos[i + 1][0].get<double>(), pos[i + 1][1].get<double>(),
+                     pos[i + 1][2].get<double>());
+      length += (p1 - p0).norm();
+      const int a = acts[i].get<int>();
+      ASSERT_GE(a, 0);
+      ASSERT_LE(a, 5);
+      const double dyaw = wrap_angle(yaws[i + 1].get<double>() - yaws[i].get<double>());
+      const double want = a == 2 ? turn : a == 3 ? -turn : 0.0;
+      EXPECT_NEAR(dyaw, want, 2e-4) << "action " << i;
+      if (a != 1) {
+        EXPECT_EQ(p1, p0) << "action " << i;
+      }
+      // Rounded to 1e-4 m.
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(p1[k] * 1e4, std::round(p1[k] * 1e4), 1e-6);
+    }
+    EXPECT_NEAR(length, r["path_length"].get<double>(), 2e-4 * static_cast<double>(steps) + 1e-9);
+  }
+  // The same results as a run without the record, apart from the trajectory.
+  EvalOptions plain = options("traj_plain", "oracle");
+  run_eval(plain);
+  EXPECT_EQ(lines_without(o.out_dir, "trajectory"), sorted_lines(plain.out_dir));
+  // Recording is part of the fingerprint: neither run resumes as the other.
+  EvalOptions flip = options("traj", "oracle");
+  flip.resume = true;
+  EXPECT_THROW(run_eval(flip), UsageError);
+  EvalOptions flip2 = options("traj_plain", "oracle");
+  flip2.resume = true;
+  flip2.record_trajectories = true;
+  EXPECT_THROW(run_eval(flip2), UsageError);
+}
+
+TEST(EvalCli, RecordFlag) {
+  const Fixture& f = fixture();
+  const fs::path run = f.dir / "runs" / "cli_record";
+  const std::string base = "--episodes " + (f.dir / "episodes" / "set0").string() +
+                           " --scenes-dir " + f.dir.string() + " --cache " +
+                           (f.dir / "cache").string() + " --threads 1 --max-episodes 2" +
+                           " --pipeline random --out " + run.string();
+  EXPECT_EQ(run_cli(base + " --record nothing"), 2);
+  EXPECT_FALSE(fs::exists(run));
+  ASSERT_EQ(run_cli(base + " --record trajectories"), 0);
+  const auto records = read_results(run / "results.jsonl");
+  ASSERT_EQ(records.size(), 2u);
+  for (const auto& r : records) EXPECT_TRUE(r.contains("trajectory"));
+}
+
+TEST(EvalCli, KillNineThenResumeGivesTheUninterruptedResults) {
+  const Fixture& f = fixture();
+  auto args = [&](const fs::path& run) {
+    return std::vector<std::string>{"eval",
+                                    "--episodes",
+                                    (f.dir / "episodes" / "set1").string(),
+                                    "--scenes-dir",
+                                    f.dir.string(),
+                                    "--cache",
+                                    (f.dir / "cache").string(),
+                                    "--out",
+                                    run.string(),
+                                    "--threads",
+                                    "2",
+                                    "--pipeline",
+                                    "forward-only",
+                                    "--max-episodes",
+                                    "6",
+                                    "--record",
+                                    "trajectories"};
+  };
+  auto join = [](const std::vector<std::string>& a) {
+    std::string s;
+    for (const auto& x : a) s += " " + x;
+    return s.substr(std::string(" eval").size());
+  };
+  const fs::path full = f.dir / "runs" / "kill_full", killed = f.dir / "runs" / "kill_resumed";
+  ASSERT_EQ(run_cli(join(args(full))), 0);
+  const size_t total = read_results(full / "results.jsonl").size();
+  ASSERT_EQ(total, 6u);
+
+  // Start the same run and kill -9 it once some (not all) results are written.
+  std::vector<std::string> a = args(killed);
+  std::vector<char*> argv;
+  std::string bin = BEYOND_BIN;
+  argv.push_back(bin.data());
+  for (auto& x : a) argv.push_back(x.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  bool killed_early = false;
+  for (int i = 0; i < 6000; ++i) {  // up to 60 s
+    std::error_code ec;
+    const fs::path res = killed / "results.jsonl";
+    if (fs::exists(res, ec)) {
+      const std::string bytes = read_file(res);
+      if (std::count(bytes.begin(), bytes.end(), '\n') >= 1) {
+        ::kill(pid, SIGKILL);
+        killed_early = true;
+        break;
+      }
+    }
+    ::usleep(10000);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(killed_early);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before the kill";
+  EXPECT_LT(read_results(killed / "results.jsonl").size(), total);
+  // Resume: the same set of lines as the uninterrupted run, none lost or duplicated.
+  ASSERT_EQ(run_cli(join(args(killed)) + " --resume"), 0);
+  EXPECT_EQ(sorted_lines(killed), sorted_lines(full));
+}
+
+TEST(Eval, HabitatPointNavFixtureNeedsItsScenes) {
+  // The Gibson PointNav fixture reads as PointNav; its scenes are not shipped: a clear error.
+  EvalOptions o = options("gibson", "oracle");
+  o.episodes = fs::path(BEYOND_SHARED) / "fixtures" / "habitat" / "pointnav_gibson_v2_val_mini";
+  if (!fs::exists(o.episodes)) GTEST_SKIP() << "no fixture at " << o.episodes;
+  try {
+    run_eval(o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gibson/Pablo.glb"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(o.out_dir));
 }

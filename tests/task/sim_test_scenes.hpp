@@ -1,6 +1,6 @@
 #pragma once
 // Hand-built scenes for the simulator and task tests: floors and walls as boxes, the navmesh of
-// the ObjectNav challenge 2020 agent (radius 0.18, height 0.88).
+// the ObjectNav challenge 2020 agent (radius 0.18, height 0.88); angles in radians.
 #include <beyond/nav/agent.hpp>
 #include <beyond/nav/navmesh.hpp>
 #include <beyond/scene/scene.hpp>
@@ -10,6 +10,13 @@
 #include "../common/test_scenes.hpp"
 
 namespace beyond::test {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// `d` degrees in radians.
+inline double deg(double d) {
+  return d * kPi / 180.0;
+}
 
 // A 10 x 10 m floor (top at y = 0) cut by a 0.2 m wall over z in [2, 2.2] along the whole X
 // extent: a large north island (z from about 2.4 to 9.8 after the 0.2 m erosion) and a small

@@ -11,12 +11,9 @@
 #include <vector>
 
 using namespace beyond;
-using beyond::test::on_floor;
-using beyond::test::wall_navmesh;
+using namespace beyond::test;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The goal view point: 1 m in front (-Z) of the usual start (5, 5).
 Vec3f view_point() {

@@ -8,15 +8,9 @@
 #include <cmath>
 
 using namespace beyond;
-using beyond::test::on_floor;
-using beyond::test::wall_navmesh;
+using namespace beyond::test;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-double deg(double d) {
-  return d * kPi / 180.0;
-}
 
 // Boundary of the north island along z (the wall's eroded edge), found by walking into it.
 float north_boundary_z() {

@@ -1,4 +1,6 @@
 #include <beyond/agents/agent.hpp>
+#include <beyond/agents/exchangeable.hpp>
+#include <beyond/agents/pipelines.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/core/rng.hpp>
 
@@ -16,7 +18,7 @@ double deg_to_rad(double d) {
 
 Agent::~Agent() = default;
 
-PrivilegedHandle::PrivilegedHandle(const ObjectNavTask& task) : task_(&task) {}
+PrivilegedHandle::PrivilegedHandle(const NavTask& task) : task_(&task) {}
 
 const AgentState& PrivilegedHandle::pose() const {
   return task_->state();
@@ -27,17 +29,31 @@ GeodesicResult PrivilegedHandle::distance_to_goal() const {
 }
 
 GeodesicResult PrivilegedHandle::distance_from(const Vec3f& p) const {
-  const GoalField* g = task_->goal();
-  if (g == nullptr) {
-    GeodesicResult r;
-    r.status = GeodesicResult::Status::Unreachable;
-    return r;
-  }
-  return g->field.distance(p);
+  return task_->distance_from(p);
 }
 
 double PrivilegedHandle::success_distance() const {
-  return task_->config().success_distance;
+  return task_->success_distance();
+}
+
+std::optional<double> PrivilegedHandle::path_distance(const Vec3f& from, const Vec3f& to) const {
+  const PathResult r = task_->simulator().query().path(from, to);
+  if (r.status != PathResult::Status::kOk) return std::nullopt;
+  return r.length;
+}
+
+std::vector<Vec3f> PrivilegedHandle::path(const Vec3f& from, const Vec3f& to) const {
+  PathResult r = task_->simulator().query().path(from, to);
+  if (r.status != PathResult::Status::kOk) return {};
+  return std::move(r.points);
+}
+
+bool PrivilegedHandle::is_navigable(const Vec3f& p) const {
+  return task_->simulator().query().is_navigable(p);
+}
+
+const AgentState& PrivilegedHandle::start() const {
+  return task_->start_state();
 }
 
 const ActionSpec& PrivilegedHandle::actions() const {
@@ -169,12 +185,57 @@ void no_params(const PipelinePreset& p) {
 }  // namespace
 
 json to_json(const PipelinePreset& p) {
-  return json{{"agent", p.agent}, {"privileged", p.privileged}, {"params", p.params}};
+  json j{{"agent", p.agent}, {"privileged", p.privileged}, {"params", p.params}};
+  if (p.actuation.enabled())
+    j["actuation"] = json{{"forward_sigma", p.actuation.forward_sigma},
+                          {"drift_sigma_deg", p.actuation.drift_sigma_deg},
+                          {"turn_sigma_deg", p.actuation.turn_sigma_deg}};
+  return j;
 }
 
-std::vector<std::string> agent_names() {
-  return {"forward-only", "oracle", "random"};
+namespace {
+ActuationNoise actuation_from_json(const json& j, const std::string& source) {
+  if (!j.is_object()) throw InputError(source, "actuation", "must be an object");
+  ActuationNoise a;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string field = "actuation." + it.key();
+    double* target = nullptr;
+    double hi = 0.0;
+    if (it.key() == "forward_sigma") {
+      target = &a.forward_sigma;
+      hi = 1.0;
+    } else if (it.key() == "drift_sigma_deg") {
+      target = &a.drift_sigma_deg;
+      hi = 45.0;
+    } else if (it.key() == "turn_sigma_deg") {
+      target = &a.turn_sigma_deg;
+      hi = 45.0;
+    } else {
+      throw InputError(source, field,
+                       "unknown key (expected forward_sigma, drift_sigma_deg, turn_sigma_deg)");
+    }
+    if (!it->is_number()) throw InputError(source, field, "must be a number");
+    const double v = it->get<double>();
+    if (!(v >= 0.0 && v <= hi))
+      throw InputError(source, field,
+                       "must be in [0, " + std::to_string(static_cast<int>(hi)) + "]");
+    *target = v;
+  }
+  return a;
 }
+}  // namespace
+
+std::vector<std::string> agent_names() {
+  return {"beyond-oracle", "exchangeable", "forward-only", "frontier", "oracle", "random"};
+}
+
+namespace {
+std::string joined_names() {
+  std::string out;
+  for (const auto& n : agent_names()) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+}  // namespace
 
 PipelinePreset pipeline_from_json(const json& j, const std::string& source) {
   if (!j.is_object()) throw InputError(source, "", "a pipeline preset must be a JSON object");
@@ -191,15 +252,17 @@ PipelinePreset pipeline_from_json(const json& j, const std::string& source) {
     } else if (k == "params") {
       if (!it->is_object()) throw InputError(source, "params", "must be an object");
       p.params = *it;
+    } else if (k == "actuation") {
+      p.actuation = actuation_from_json(*it, source);
     } else {
-      throw InputError(source, k, "unknown key (expected agent, privileged, params)");
+      throw InputError(source, k, "unknown key (expected agent, privileged, params, actuation)");
     }
   }
   if (p.agent.empty()) throw InputError(source, "agent", "missing");
   const auto names = agent_names();
   if (std::find(names.begin(), names.end(), p.agent) == names.end())
     throw InputError(source, "agent",
-                     "unknown agent \"" + p.agent + "\" (known: forward-only, oracle, random)");
+                     "unknown agent \"" + p.agent + "\" (known: " + joined_names() + ")");
   return p;
 }
 
@@ -208,14 +271,14 @@ PipelinePreset resolve_pipeline(const std::string& name_or_file) {
   if (std::find(names.begin(), names.end(), name_or_file) != names.end()) {
     PipelinePreset p;
     p.agent = name_or_file;
-    p.privileged = name_or_file == "oracle";
+    p.privileged = name_or_file == "oracle" || name_or_file == "beyond-oracle";
     p.source = name_or_file;
     return p;
   }
   std::error_code ec;
   if (!fs::is_regular_file(name_or_file, ec))
-    throw UsageError("unknown pipeline \"" + name_or_file +
-                     "\": not a preset name (forward-only, oracle, random) nor a preset file");
+    throw UsageError("unknown pipeline \"" + name_or_file + "\": not a preset name (" +
+                     joined_names() + ") nor a preset file");
   return pipeline_from_json(read_json(name_or_file), name_or_file);
 }
 
@@ -237,6 +300,10 @@ std::unique_ptr<Agent> make_agent(const PipelinePreset& p) {
       depth = it->get<int>();
     }
     agent = std::make_unique<OracleAgent>(depth);
+  } else if (p.agent == "exchangeable") {
+    agent = make_exchangeable_agent(p);
+  } else if (is_modular_agent(p.agent)) {
+    agent = make_modular_agent(p);
   } else {
     throw UsageError("unknown agent \"" + p.agent + "\"");
   }

@@ -10,6 +10,8 @@
 #include <beyond/scene/io.hpp>
 #include <beyond/task/habitat_io.hpp>
 
+#include "sampling.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -21,6 +23,8 @@
 
 namespace beyond {
 
+using namespace episodes_detail;
+
 RejectionCounts& RejectionCounts::operator+=(const RejectionCounts& o) {
   unreachable += o.unreachable;
   too_near += o.too_near;
@@ -29,18 +33,20 @@ RejectionCounts& RejectionCounts::operator+=(const RejectionCounts& o) {
   other_floor += o.other_floor;
   stop_succeeds += o.stop_succeeds;
   path_failed += o.path_failed;
+  goal_unusable += o.goal_unusable;
   return *this;
 }
 
 uint64_t RejectionCounts::total() const {
-  return unreachable + too_near + too_far + ratio + other_floor + stop_succeeds + path_failed;
+  return unreachable + too_near + too_far + ratio + other_floor + stop_succeeds + path_failed +
+         goal_unusable;
 }
 
 json RejectionCounts::to_json() const {
   return {{"unreachable", unreachable}, {"too_near", too_near},
           {"too_far", too_far},         {"ratio", ratio},
           {"other_floor", other_floor}, {"stop_succeeds", stop_succeeds},
-          {"path_failed", path_failed}};
+          {"path_failed", path_failed}, {"goal_unusable", goal_unusable}};
 }
 
 uint64_t GenerationSummary::episodes() const {
@@ -64,6 +70,7 @@ json GenerationSummary::to_json() const {
                   {"requested", c.requested},
                   {"generated", c.generated},
                   {"candidates", c.candidates},
+                  {"goals", c.goals},
                   {"rejected", c.rejected.to_json()},
                   {"note", c.note}});
   json jo = json::array();
@@ -132,50 +139,6 @@ std::string GenerationSummary::table() const {
 }
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-/// Walkable triangles with their areas, for area-uniform sampling on a subset of them.
-struct WalkSampler {
-  const TriMesh* mesh = nullptr;
-  std::vector<int> triangles;      ///< candidate triangle indices
-  std::vector<double> cumulative;  ///< cumulative areas (m²)
-
-  double total() const { return cumulative.empty() ? 0.0 : cumulative.back(); }
-  Vec3f draw(Rng& rng) const {
-    const double u = rng.uniform() * total();
-    size_t i = static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) -
-                                   cumulative.begin());
-    if (i >= triangles.size()) i = triangles.size() - 1;
-    const Vec3i& t = mesh->triangles[static_cast<size_t>(triangles[i])];
-    const Vec3f& a = mesh->positions[static_cast<size_t>(t[0])];
-    const Vec3f& b = mesh->positions[static_cast<size_t>(t[1])];
-    const Vec3f& c = mesh->positions[static_cast<size_t>(t[2])];
-    // Uniform in the triangle: fold the unit square onto it.
-    double r1 = rng.uniform(), r2 = rng.uniform();
-    if (r1 + r2 > 1.0) {
-      r1 = 1.0 - r1;
-      r2 = 1.0 - r2;
-    }
-    return a + static_cast<float>(r1) * (b - a) + static_cast<float>(r2) * (c - a);
-  }
-};
-
-double tri_area(const TriMesh& m, const Vec3i& t) {
-  const Vec3f& a = m.positions[static_cast<size_t>(t[0])];
-  const Vec3f& b = m.positions[static_cast<size_t>(t[1])];
-  const Vec3f& c = m.positions[static_cast<size_t>(t[2])];
-  return 0.5 * static_cast<double>((b - a).cross(c - a).norm());
-}
-
-double longest_edge(const TriMesh& m, const Vec3i& t) {
-  const Vec3f& a = m.positions[static_cast<size_t>(t[0])];
-  const Vec3f& b = m.positions[static_cast<size_t>(t[1])];
-  const Vec3f& c = m.positions[static_cast<size_t>(t[2])];
-  return static_cast<double>(std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}));
-}
 
 /// A goal source: one view point of one object.
 struct Source {
@@ -253,9 +216,9 @@ ObjectGoal make_goal(const Scene& scene, const SceneObject& o, const std::string
 GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
                                     const EpisodeSpec& spec, const GenerateOptions& opt) {
   const auto t_all = std::chrono::steady_clock::now();
+  if (spec.task == "pointnav") return generate_pointnav_sets(scene_paths, spec, opt);
   if (spec.task != "objectnav")
-    throw UsageError("gen-episodes: task \"" + spec.task +
-                     "\" is not supported yet (objectnav only)");
+    throw UsageError("gen-episodes: unknown task \"" + spec.task + "\" (objectnav or pointnav)");
   const AgentSpec agent = agent_preset(spec.agent);
   std::vector<const GoalCategory*> classes;
   for (const auto& c : spec.classes) {
@@ -282,23 +245,13 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
   if (opt.progress) progress.emplace("gen-episodes", total_slots);
 
   for (const fs::path& path : scene_paths) {
-    const Scene scene = load_scene(path);
-    summary.scenes.push_back(scene.id);
-    const std::string scene_id = opt.scene_prefix.empty()
-                                     ? path.filename().string()
-                                     : opt.scene_prefix + "/" + path.filename().string();
-
-    auto t0 = std::chrono::steady_clock::now();
-    const NavMesh navmesh =
-        opt.cache_dir.empty()
-            ? NavMesh::build(scene, agent.navmesh_settings())
-            : NavMesh::build_cached(scene, agent.navmesh_settings(), opt.cache_dir);
-    std::vector<int> tri_island;
-    const TriMesh walk = navmesh.walkable_mesh(&tri_island);
-    summary.navmesh_seconds += seconds_since(t0);
+    const GenScene gs = load_gen_scene(path, agent, opt, summary);
+    const Scene& scene = gs.scene;
+    const NavMesh& navmesh = gs.navmesh;
+    const TriMesh& walk = gs.walk;
 
     // View points of every object of a requested class, in parallel over objects.
-    t0 = std::chrono::steady_clock::now();
+    auto t0 = std::chrono::steady_clock::now();
     const RayScene rays(scene);
     std::vector<const SceneObject*> goal_objects;
     std::vector<const GoalCategory*> goal_class_of;
@@ -332,7 +285,7 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
       for (const auto& vp : vps[i].view_points)
         goals[c].sources.push_back({vp.position.cast<float>(), goal_objects[i]->id});
       for (auto& d : out.datasets)
-        d.goals_by_category[goals_key(scene_id, classes[c]->name)].push_back(
+        d.goals_by_category[goals_key(gs.id, classes[c]->name)].push_back(
             make_goal(scene, *goal_objects[i], classes[c]->name, vps[i].view_points));
     }
 
@@ -340,7 +293,7 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
     const auto& islands = navmesh.islands();
     std::vector<int> allowed;
     for (size_t t = 0; t < walk.triangles.size(); ++t) {
-      const int isl = tri_island.empty() ? 0 : tri_island[t];
+      const int isl = gs.tri_island.empty() ? 0 : gs.tri_island[t];
       if (isl >= 0 && static_cast<size_t>(isl) < islands.size() &&
           islands[static_cast<size_t>(isl)].radius >= spec.min_island_radius)
         allowed.push_back(static_cast<int>(t));
@@ -384,7 +337,7 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
       t0 = std::chrono::steady_clock::now();
       for (size_t b = 0; b < spec.bins.size(); ++b) {
         const EpisodeBin& bin = spec.bins[b];
-        CellReport cell{bin.name, cg.name, scene.id, spec.episodes_per_class, 0, 0, {}, ""};
+        CellReport cell{bin.name, cg.name, scene.id, spec.episodes_per_class, 0, 0, 0, {}, ""};
         WalkSampler sampler;
         sampler.mesh = &walk;
         double acc = 0;
@@ -483,7 +436,7 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
           ++cell.generated;
           Episode e;
           e.episode_id = std::to_string(c * static_cast<size_t>(spec.episodes_per_class) + k);
-          e.scene_id = scene_id;
+          e.scene_id = gs.id;
           e.start_position = a.start.cast<double>();
           e.start_rotation = yaw_to_quat_xyzw(a.yaw);
           e.object_category = cg.name;
@@ -492,6 +445,7 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
           e.info["euclidean_distance"] = a.euclidean;
           e.info["closest_goal_object_id"] = cg.sources[static_cast<size_t>(a.source)].object_id;
           e.info["bin"] = bin.name;
+          e.info["bin_group"] = bin.group;
           e.shortest_paths = nullptr;
           d.episodes.push_back(std::move(e));
         }

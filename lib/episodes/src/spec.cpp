@@ -25,22 +25,28 @@ EpisodeSpec EpisodeSpec::from_json_file(const fs::path& path) {
 
 EpisodeSpec EpisodeSpec::from_json(const json& j, const std::string& source) {
   JsonField root(j, source);
-  reject_unknown_keys(root, {"format", "description", "task", "agent", "classes",
-                             "episodes_per_class", "success_distance", "same_floor_max_dy",
-                             "min_island_radius", "max_retries", "view_points", "bins"});
+  reject_unknown_keys(
+      root, {"format", "description", "task", "agent", "classes", "episodes_per_class",
+             "success_distance", "same_floor_max_dy", "min_island_radius", "max_retries",
+             "episodes_per_set", "starts_per_goal", "max_goal_retries", "view_points", "bins"});
   EpisodeSpec s;
   if (root.has("format") && root["format"].as_string() != "beyond-episode-spec/1")
     root["format"].fail("unsupported format (expected beyond-episode-spec/1)");
   s.task = root.get_or<std::string>("task", s.task);
   s.agent = root.get_or<std::string>("agent", s.agent);
-  const JsonField classes = root["classes"];
-  if (!classes.value().is_array()) classes.fail("expected an array of class names");
-  for (size_t i = 0; i < classes.size(); ++i) s.classes.push_back(classes[i].as_string());
+  if (root.has("classes") || s.task == "objectnav") {  // PointNav specs may leave them out
+    const JsonField classes = root["classes"];
+    if (!classes.value().is_array()) classes.fail("expected an array of class names");
+    for (size_t i = 0; i < classes.size(); ++i) s.classes.push_back(classes[i].as_string());
+  }
   s.episodes_per_class = root.get_or<int>("episodes_per_class", s.episodes_per_class);
   s.success_distance = root.get_or<double>("success_distance", s.success_distance);
   s.same_floor_max_dy = root.get_or<double>("same_floor_max_dy", s.same_floor_max_dy);
   s.min_island_radius = root.get_or<double>("min_island_radius", s.min_island_radius);
   s.max_retries = root.get_or<int>("max_retries", s.max_retries);
+  s.episodes_per_set = root.get_or<int>("episodes_per_set", s.episodes_per_set);
+  s.starts_per_goal = root.get_or<int>("starts_per_goal", s.starts_per_goal);
+  s.max_goal_retries = root.get_or<int>("max_goal_retries", s.max_goal_retries);
   if (root.has("view_points")) {
     const JsonField v = root["view_points"];
     reject_unknown_keys(v, {"grid", "max_distance", "visibility_samples", "min_iou"});
@@ -85,6 +91,11 @@ void EpisodeSpec::validate(const std::string& source) const {
   if (!(same_floor_max_dy > 0)) throw InputError(source, "same_floor_max_dy", "must be > 0");
   if (!(min_island_radius >= 0)) throw InputError(source, "min_island_radius", "must be >= 0");
   if (max_retries < 1) throw InputError(source, "max_retries", "must be >= 1");
+  if (episodes_per_set < 0 || episodes_per_set > 100000000)
+    throw InputError(source, "episodes_per_set", "must be in [0, 100000000] (0 = derived)");
+  if (starts_per_goal < 1 || starts_per_goal > 100000)
+    throw InputError(source, "starts_per_goal", "must be in [1, 100000]");
+  if (max_goal_retries < 1) throw InputError(source, "max_goal_retries", "must be >= 1");
   if (!(view_points.grid >= 0.01 && view_points.grid <= 1.0))
     throw InputError(source, "view_points.grid", "must be in [0.01, 1] m");
   if (!(view_points.max_distance > 0))
@@ -117,6 +128,13 @@ void EpisodeSpec::validate(const std::string& source) const {
   }
 }
 
+int EpisodeSpec::pointnav_episodes_per_set() const {
+  if (episodes_per_set > 0) return episodes_per_set;
+  const long long n =
+      static_cast<long long>(episodes_per_class) * std::max<long long>(1, classes.size());
+  return static_cast<int>(std::min<long long>(n, 100000000));
+}
+
 json EpisodeSpec::to_json() const {
   json jb = json::array();
   for (const auto& b : bins) {
@@ -137,6 +155,9 @@ json EpisodeSpec::to_json() const {
           {"same_floor_max_dy", same_floor_max_dy},
           {"min_island_radius", min_island_radius},
           {"max_retries", max_retries},
+          {"episodes_per_set", episodes_per_set},
+          {"starts_per_goal", starts_per_goal},
+          {"max_goal_retries", max_goal_retries},
           {"view_points",
            {{"grid", view_points.grid},
             {"max_distance", view_points.max_distance},

@@ -10,6 +10,7 @@
 #include <beyond/task/habitat_io.hpp>
 #include <beyond/task/objectnav_task.hpp>
 
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -18,10 +19,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -72,14 +75,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// Everything that must match for --resume (not the host, the tool version or the paths).
 json fingerprint(const EvalOptions& o, const std::string& hash) {
   json classes = o.classes;
-  return json{{"pipeline", to_json(o.pipeline)},
-              {"sensor", to_json(o.sensor)},
-              {"agent", to_json(o.agent)},
-              {"episodes_hash", hash},
-              {"seed", o.seed},
-              {"shard", std::to_string(o.shard.k) + "/" + std::to_string(o.shard.n)},
-              {"max_episodes", o.max_episodes},
-              {"classes", classes}};
+  json fp{{"pipeline", to_json(o.pipeline)},
+          {"sensor", to_json(o.sensor)},
+          {"agent", to_json(o.agent)},
+          {"episodes_hash", hash},
+          {"seed", o.seed},
+          {"shard", std::to_string(o.shard.k) + "/" + std::to_string(o.shard.n)},
+          {"max_episodes", o.max_episodes},
+          {"classes", classes}};
+  // Only when set, so the runs written before the option existed still resume.
+  if (o.record_trajectories) fp["record"] = json::array({"trajectories"});
+  return fp;
 }
 
 struct SceneJob {
@@ -91,7 +97,8 @@ struct SceneJob {
 /// The scene-wide, read-only state shared by all workers.
 struct LoadedScene {
   NavMesh nav;
-  std::unique_ptr<GoalFields> fields;
+  std::unique_ptr<GoalFields> fields;       ///< ObjectNav
+  std::unique_ptr<PointGoalFields> points;  ///< PointNav
   std::unique_ptr<RayScene> rays;
   std::unique_ptr<SceneAppearance> look;
   ObjectBoxes boxes;
@@ -99,7 +106,7 @@ struct LoadedScene {
 };
 
 struct Worker {
-  std::unique_ptr<ObjectNavTask> task;
+  std::unique_ptr<NavTask> task;
   std::unique_ptr<Agent> agent;
   Frame frame;
 };
@@ -111,6 +118,31 @@ struct Running {
   std::string line() const {
     return "success " + fmt(valid ? success / valid : 0.0, 3) + "  SPL " +
            fmt(valid ? spl / valid : 0.0, 3);
+  }
+};
+
+/// v rounded to 1e-4 (no negative zero).
+double round4(double v) {
+  const double r = std::round(v * 1e4) / 1e4;
+  return r == 0.0 ? 0.0 : r;
+}
+
+/// The trajectory record of one episode (see runner.hpp).
+struct Trajectory {
+  ordered_json positions = ordered_json::array();
+  ordered_json yaws = ordered_json::array();
+  ordered_json actions = ordered_json::array();
+  void add_state(const AgentState& s) {
+    positions.push_back(ordered_json::array(
+        {round4(s.position.x()), round4(s.position.y()), round4(s.position.z())}));
+    yaws.push_back(round4(s.yaw));
+  }
+  ordered_json to_json() const {
+    ordered_json j;
+    j["positions"] = positions;
+    j["yaws"] = yaws;
+    j["actions"] = actions;
+    return j;
   }
 };
 
@@ -175,7 +207,10 @@ json EvalSummary::to_json() const {
   return json{{"selected", selected},
               {"skipped", skipped},
               {"ran", ran},
+              {"task", task},
+              {"steps", steps},
               {"seconds", seconds},
+              {"episode_seconds", episode_seconds},
               {"rows", rows_j}};
 }
 
@@ -241,7 +276,16 @@ EvalSummary run_eval(const EvalOptions& o) {
   if (o.max_episodes < 0) throw UsageError("--max-episodes must be >= 0");
   o.sensor.validate("--sensor");
   // The pipeline first: an agent that needs privileged information must be granted it.
-  (void)make_agent(o.pipeline);
+  auto new_agent = [&o] {
+    std::unique_ptr<Agent> a =
+        o.agent_factory ? o.agent_factory(o.pipeline) : make_agent(o.pipeline);
+    if (!a) throw UsageError("eval: the agent factory made no agent");
+    if (a->needs_privileged() && !o.pipeline.privileged)
+      throw UsageError("pipeline " + o.pipeline.source +
+                       ": the agent needs the privileged handle, which the preset does not grant");
+    return a;
+  };
+  (void)new_agent();
 
   const EpisodeDataset dataset = read_dataset(o.episodes);
   const std::string hash = dataset_hash(o.episodes);
@@ -263,8 +307,16 @@ EvalSummary run_eval(const EvalOptions& o) {
     for (size_t i = 0; i < selected.size(); ++i)
       if (static_cast<int>(i % static_cast<size_t>(o.shard.n)) == o.shard.k)
         mine.push_back(selected[i]);
-    if (o.max_episodes > 0 && mine.size() > static_cast<size_t>(o.max_episodes))
-      mine.resize(static_cast<size_t>(o.max_episodes));
+    // --max-episodes M: M episodes spread evenly over the sorted order (index floor(i * n / M)),
+    // so a small run still covers every scene and class instead of the first scene only.
+    if (o.max_episodes > 0 && mine.size() > static_cast<size_t>(o.max_episodes)) {
+      const size_t n = mine.size();
+      const size_t m = static_cast<size_t>(o.max_episodes);
+      std::vector<const Episode*> spread;
+      spread.reserve(m);
+      for (size_t i = 0; i < m; ++i) spread.push_back(mine[i * n / m]);
+      mine.swap(spread);
+    }
     selected.swap(mine);
   }
 
@@ -316,6 +368,13 @@ EvalSummary run_eval(const EvalOptions& o) {
   manifest["tool"] = "beyond eval";
   manifest["tool_version"] = o.tool_version;
   manifest["host"] = host_name();
+  // The name reports group by: a built-in preset's name, or a preset file's stem.
+  {
+    std::error_code name_ec;
+    const fs::path src(o.pipeline.source);
+    manifest["pipeline_name"] =
+        fs::is_regular_file(src, name_ec) ? src.stem().string() : o.pipeline.source;
+  }
   manifest["episodes"] = o.episodes.string();
   manifest["scenes_dir"] = o.scenes_dir.string();
   manifest["fingerprint"] = fp;
@@ -343,11 +402,15 @@ EvalSummary run_eval(const EvalOptions& o) {
   }
   const int todo = summary.selected - summary.skipped;
 
+  const bool pointnav = dataset.task == EpisodeDataset::Task::PointNav;
+  const std::string task_name = pointnav ? "pointnav" : "objectnav";
   const CategoryTable table = CategoryTable::thesis_default();
   const Camera camera(o.sensor);
-  const TaskConfig config = TaskConfig::objectnav();
+  const TaskConfig config = pointnav ? TaskConfig::pointnav() : TaskConfig::objectnav();
   std::mutex write_mutex;
   Running running;
+  long long total_steps = 0;
+  double episode_seconds = 0.0;
   Progress progress("eval", static_cast<uint64_t>(std::max(todo, 0)));
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
 
@@ -360,82 +423,139 @@ EvalSummary run_eval(const EvalOptions& o) {
                    nullptr,
                    nullptr,
                    nullptr,
+                   nullptr,
                    {},
                    {}};
-    ls.fields = std::make_unique<GoalFields>(ls.nav.walkable_mesh(), dataset, job.scene_id);
     ls.rays = std::make_unique<RayScene>(scene);
     ls.look = std::make_unique<SceneAppearance>(scene);
     ls.boxes = object_boxes(scene);
     for (const auto& c : ls.look->categories())
       ls.goal_of_category.push_back(table.goal_of_scene_category(c));
-    std::set<std::string> keys;
-    for (const Episode* e : job.episodes) keys.insert(goals_key(e->scene_id, e->object_category));
-    arena.execute([&] { ls.fields->build({keys.begin(), keys.end()}); });
+    if (pointnav) {
+      ls.points = std::make_unique<PointGoalFields>(ls.nav.walkable_mesh());
+      // Episodes that share a goal point one after the other: each field is built about once
+      // per worker and freed when its last episode is done (results do not depend on the order).
+      auto goal_of = [](const Episode* e) {
+        return e->goals.empty()
+                   ? std::make_tuple(false, 0.0, 0.0, 0.0)
+                   : std::make_tuple(true, e->goals[0].position.x(), e->goals[0].position.y(),
+                                     e->goals[0].position.z());
+      };
+      std::stable_sort(job.episodes.begin(), job.episodes.end(),
+                       [&](const Episode* a, const Episode* b) { return goal_of(a) < goal_of(b); });
+    } else {
+      ls.fields = std::make_unique<GoalFields>(ls.nav.walkable_mesh(), dataset, job.scene_id);
+      std::set<std::string> keys;
+      for (const Episode* e : job.episodes) keys.insert(goals_key(e->scene_id, e->object_category));
+      arena.execute([&] { ls.fields->build({keys.begin(), keys.end()}); });
+    }
 
     tbb::enumerable_thread_specific<Worker> workers([&] {
       Worker w;
-      w.task = std::make_unique<ObjectNavTask>(ls.nav, *ls.fields, config, ls.boxes);
-      w.agent = make_agent(o.pipeline);
+      if (pointnav)
+        w.task = std::make_unique<PointNavTask>(ls.nav, *ls.points, config);
+      else
+        w.task = std::make_unique<ObjectNavTask>(ls.nav, *ls.fields, config, ls.boxes);
+      w.agent = new_agent();
       return w;
     });
+    const auto loop_t0 = std::chrono::steady_clock::now();
     arena.execute([&] {
-      tbb::parallel_for(size_t(0), job.episodes.size(), [&](size_t i) {
-        const Episode& ep = *job.episodes[i];
-        Worker& w = workers.local();
-        ObjectNavTask& task = *w.task;
-        const GoalCategory* target = table.find(ep.object_category);
-        std::vector<char> is_target(ls.goal_of_category.size(), 0);
-        for (size_t c = 0; c < is_target.size(); ++c)
-          is_target[c] = target != nullptr ? ls.goal_of_category[c] == target
-                                           : ls.look->categories()[c] == ep.object_category;
-        const PrivilegedHandle handle(task);
-        const bool granted = o.pipeline.privileged;
-        if (task.reset(ep)) {
-          w.agent->reset({ep.object_category, o.sensor, config.actions},
-                         derive_seed(o.seed, episode_key(ep.scene_id, ep.episode_id)));
-          while (!task.done()) {
-            const AgentState& s = task.state();
-            CameraPose pose;
-            pose.position = s.position;
-            pose.yaw = static_cast<float>(s.yaw);
-            pose.tilt = static_cast<float>(s.tilt);
-            render(*ls.rays, *ls.look, camera, pose, kSensorDepth | kSensorSemantic, w.frame);
-            bool visible = false;
-            for (int32_t c : w.frame.category)
-              if (c >= 0 && is_target[static_cast<size_t>(c)]) {
-                visible = true;
-                break;
+      // Grain 1 with the simple partitioner: one episode per task, so both workers stay busy on
+      // the scene's last few (long) episodes.
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(0, job.episodes.size(), 1),
+          [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t i = range.begin(); i != range.end(); ++i) {
+              const Episode& ep = *job.episodes[i];
+              Worker& w = workers.local();
+              NavTask& task = *w.task;
+              const std::string key = episode_key(ep.scene_id, ep.episode_id);
+              std::vector<char> is_target(ls.goal_of_category.size(), 0);
+              if (!pointnav) {
+                const GoalCategory* target = table.find(ep.object_category);
+                for (size_t c = 0; c < is_target.size(); ++c)
+                  is_target[c] = target != nullptr ? ls.goal_of_category[c] == target
+                                                   : ls.look->categories()[c] == ep.object_category;
               }
-            Observation obs;
-            obs.frame = &w.frame;
-            obs.step = task.steps();
-            obs.privileged = granted ? &handle : nullptr;
-            task.step(w.agent->act(obs), visible);
-          }
-        }
-        const EpisodeMeasures m = task.measures();
-        ordered_json rec;
-        rec["scene_id"] = ep.scene_id;
-        rec["episode_id"] = ep.episode_id;
-        rec["category"] = ep.object_category;
-        std::string bin;
-        if (ep.info.is_object() && ep.info.contains("bin") && ep.info["bin"].is_string())
-          bin = ep.info["bin"].get<std::string>();
-        rec["bin"] = bin;
-        const ordered_json mj = measures_to_json(m);
-        for (auto it = mj.begin(); it != mj.end(); ++it) rec[it.key()] = it.value();
-        std::lock_guard<std::mutex> lock(write_mutex);
-        out << rec.dump() << "\n";
-        out.flush();
-        records.push_back(rec);
-        if (m.valid) {
-          ++running.valid;
-          running.success += m.success;
-          running.spl += m.spl;
-        }
-        if (o.progress) progress.add(1, running.line());
-      });
+              const PrivilegedHandle handle(task);
+              const bool granted = o.pipeline.privileged;
+              task.set_actuation_noise(o.pipeline.actuation,
+                                       derive_seed(o.seed, key + "/actuation"));
+              Trajectory traj;
+              const bool valid = task.reset(ep);
+              if (o.record_trajectories) traj.add_state(task.state());
+              if (valid) {
+                EpisodeInfo info;
+                info.target_category = ep.object_category;
+                info.sensor = o.sensor;
+                info.actions = config.actions;
+                info.task = task_name;
+                info.success_distance = task.success_distance();
+                info.semantic_labels = &ls.look->categories();
+                info.target_labels = is_target;
+                w.agent->reset(info, derive_seed(o.seed, key));
+                std::optional<Vec3d> point_goal;
+                if (pointnav) point_goal = to_start_frame(task.start_state(), ep.goals[0].position);
+                while (!task.done()) {
+                  const AgentState& s = task.state();
+                  render(*ls.rays, *ls.look, camera, camera_pose(s), kSensorDepth | kSensorSemantic,
+                         w.frame);
+                  bool visible = false;
+                  if (!pointnav)
+                    for (int32_t c : w.frame.category)
+                      if (c >= 0 && is_target[static_cast<size_t>(c)]) {
+                        visible = true;
+                        break;
+                      }
+                  Observation obs;
+                  obs.frame = &w.frame;
+                  obs.step = task.steps();
+                  obs.gps_compass = episodic_pose(task.start_state(), s);
+                  obs.point_goal = point_goal;
+                  obs.privileged = granted ? &handle : nullptr;
+                  const Action action = w.agent->act(obs);
+                  task.step(action, visible);
+                  if (o.record_trajectories) {
+                    traj.actions.push_back(static_cast<int>(action));
+                    traj.add_state(task.state());
+                  }
+                }
+              }
+              const EpisodeMeasures m = task.measures();
+              ordered_json rec;
+              rec["scene_id"] = ep.scene_id;
+              rec["episode_id"] = ep.episode_id;
+              rec["task"] = task_name;
+              rec["category"] = ep.object_category;
+              std::string bin;
+              if (ep.info.is_object() && ep.info.contains("bin") && ep.info["bin"].is_string())
+                bin = ep.info["bin"].get<std::string>();
+              rec["bin"] = bin;
+              // The spec's bin group (bins of one group partition a distance range; the decay
+              // with distance compares consecutive bins of one group only).
+              if (ep.info.is_object() && ep.info.contains("bin_group") &&
+                  ep.info["bin_group"].is_string())
+                rec["bin_group"] = ep.info["bin_group"];
+              const ordered_json mj = measures_to_json(m);
+              for (auto it = mj.begin(); it != mj.end(); ++it) rec[it.key()] = it.value();
+              if (o.record_trajectories) rec["trajectory"] = traj.to_json();
+              std::lock_guard<std::mutex> lock(write_mutex);
+              out << rec.dump() << "\n";
+              out.flush();
+              records.push_back(rec);
+              total_steps += m.steps;
+              if (m.valid) {
+                ++running.valid;
+                running.success += m.success;
+                running.spl += m.spl;
+              }
+              if (o.progress) progress.add(1, running.line());
+            }
+          },
+          tbb::simple_partitioner());
     });
+    episode_seconds += seconds_since(loop_t0);
   }
   if (o.progress) progress.finish(running.line());
   if (!out) throw Error("writing " + results_file.string() + " failed");
@@ -451,6 +571,9 @@ EvalSummary run_eval(const EvalOptions& o) {
   s.selected = summary.selected;
   s.skipped = summary.skipped;
   s.ran = todo;
+  s.task = task_name;
+  s.steps = total_steps;
+  s.episode_seconds = episode_seconds;
   s.seconds = seconds_since(t0);
   return s;
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 
 namespace beyond {
@@ -117,6 +118,7 @@ bool NavTask::reset(const Episode& episode) {
 
   const ResetResult placed =
       sim_.reset(episode.start_position.cast<float>(), yaw_from_quat_xyzw(episode.start_rotation));
+  start_ = sim_.state();
   std::string reason = prepare(episode);
   track_distance();
   if (reason.empty() && !placed.on_navmesh) reason = "start_off_navmesh";
@@ -235,13 +237,59 @@ std::optional<double> ObjectNavTask::object_distance(const Vec3f& p) const {
 
 // ---------------------------------------------------------------------------------------------
 
+struct PointGoalFields::Entry {
+  std::mutex mutex;
+  std::weak_ptr<const GeodesicField> field;
+};
+
+PointGoalFields::PointGoalFields(const TriMesh& walkable, const GeodesicOptions& options)
+    : mesh_(walkable), options_(options) {}
+
+PointGoalFields::~PointGoalFields() = default;
+
+std::shared_ptr<const GeodesicField> PointGoalFields::get(const Vec3f& goal) const {
+  std::array<uint32_t, 3> key{};
+  for (int i = 0; i < 3; ++i) {
+    const float v = goal[i] == 0.0f ? 0.0f : goal[i];  // -0 and +0 are one point
+    std::memcpy(&key[static_cast<size_t>(i)], &v, sizeof v);
+  }
+  std::shared_ptr<Entry> e;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::shared_ptr<Entry>& slot = entries_[key];
+    if (!slot) slot = std::make_shared<Entry>();
+    e = slot;
+  }
+  std::lock_guard<std::mutex> lock(e->mutex);
+  if (std::shared_ptr<const GeodesicField> f = e->field.lock()) return f;
+  auto f = std::make_shared<const GeodesicField>(mesh_, std::vector<Vec3f>{goal}, options_);
+  e->field = f;
+  std::lock_guard<std::mutex> count(mutex_);
+  ++builds_;
+  return f;
+}
+
+std::size_t PointGoalFields::builds() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return builds_;
+}
+
 PointNavTask::PointNavTask(const NavMesh& navmesh, const TriMesh& walkable,
                            const TaskConfig& config)
-    : NavTask(navmesh, config), walkable_(walkable) {}
+    : NavTask(navmesh, config),
+      own_fields_(std::make_unique<PointGoalFields>(walkable)),
+      fields_(own_fields_.get()) {}
+
+PointNavTask::PointNavTask(const NavMesh& navmesh, const PointGoalFields& fields,
+                           const TaskConfig& config)
+    : NavTask(navmesh, config), fields_(&fields) {}
 
 std::string PointNavTask::prepare(const Episode& episode) {
   goal_point_.reset();
   goal_radius_.reset();
+  // The previous field is let go only after the new one is taken: an episode with the same goal
+  // point reuses it from the cache.
+  std::shared_ptr<const GeodesicField> previous = std::move(field_);
   field_.reset();
   if (episode.goals.empty()) return "no_goal";
   const Vec3f goal = episode.goals.front().position.cast<float>();
@@ -250,7 +298,7 @@ std::string PointNavTask::prepare(const Episode& episode) {
   // Habitat measures to the goal snapped onto the navmesh (its path queries snap both ends).
   const std::optional<Vec3f> snapped = simulator().query().snap(goal);
   if (!snapped) return "goal_off_mesh";
-  field_ = std::make_unique<GeodesicField>(walkable_, std::vector<Vec3f>{*snapped});
+  field_ = fields_->get(*snapped);
   if (field_->sources_located() == 0) return "goal_off_mesh";
   return "";
 }

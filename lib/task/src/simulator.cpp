@@ -113,6 +113,28 @@ double yaw_from_quat_xyzw(const Eigen::Vector4d& q) {
   return wrap_angle(std::atan2(-f.x(), -f.z()));
 }
 
+Vec3d to_start_frame(const AgentState& start, const Vec3d& p) {
+  const Vec3d d = p - start.position.cast<double>();
+  const double c = std::cos(start.yaw), s = std::sin(start.yaw);
+  return {c * d.x() - s * d.z(), d.y(), s * d.x() + c * d.z()};
+}
+
+Vec3d from_start_frame(const AgentState& start, const Vec3d& local) {
+  const double c = std::cos(start.yaw), s = std::sin(start.yaw);
+  const Vec3d d(c * local.x() + s * local.z(), local.y(), -s * local.x() + c * local.z());
+  return start.position.cast<double>() + d;
+}
+
+EpisodicPose episodic_pose(const AgentState& start, const AgentState& now) {
+  const Vec3d p = to_start_frame(start, now.position.cast<double>());
+  EpisodicPose e;
+  e.x = p.x();
+  e.y = p.y();
+  e.z = p.z();
+  e.yaw = wrap_angle(now.yaw - start.yaw);
+  return e;
+}
+
 bool habitat_collided(double moved_sq, double commanded_sq) {
   return moved_sq + 1e-5 < commanded_sq;
 }
@@ -120,6 +142,18 @@ bool habitat_collided(double moved_sq, double commanded_sq) {
 Simulator::Simulator(const NavMesh& navmesh, const ActionSpec& actions)
     : navmesh_(navmesh), query_(navmesh.make_query()), actions_(actions) {
   actions_.validate();
+}
+
+void Simulator::set_actuation_noise(const ActuationNoise& noise, uint64_t seed) {
+  auto check = [](double v, const char* field) {
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw InputError("actuation noise", field, "must be a finite number >= 0");
+  };
+  check(noise.forward_sigma, "forward_sigma");
+  check(noise.drift_sigma_deg, "drift_sigma_deg");
+  check(noise.turn_sigma_deg, "turn_sigma_deg");
+  noise_ = noise;
+  noise_rng_ = Rng(seed);
 }
 
 ResetResult Simulator::reset(const Vec3f& requested, double yaw) {
@@ -146,7 +180,16 @@ StepResult Simulator::step(Action action) {
       break;
     case Action::MoveForward: {
       const Vec3f start = state_.position;
-      const Vec3f target = start + (actions_.forward_step_size * state_.forward()).cast<float>();
+      double distance = actions_.forward_step_size;
+      Vec3d direction = state_.forward();
+      if (noise_.forward_sigma > 0.0)
+        distance *= std::max(0.0, 1.0 + noise_.forward_sigma * noise_rng_.normal());
+      if (noise_.drift_sigma_deg > 0.0) {
+        AgentState drifted = state_;
+        drifted.yaw += deg2rad(noise_.drift_sigma_deg * noise_rng_.normal());
+        direction = drifted.forward();
+      }
+      const Vec3f target = start + (distance * direction).cast<float>();
       const Vec3f end = query_.try_step(start, target, actions_.allow_sliding);
       const Vec3d moved = (end - start).cast<double>();
       const Vec3d commanded = (target - start).cast<double>();
@@ -156,11 +199,13 @@ StepResult Simulator::step(Action action) {
       break;
     }
     case Action::TurnLeft:
-      state_.yaw = wrap_angle(state_.yaw + deg2rad(actions_.turn_angle));
+    case Action::TurnRight: {
+      double angle = actions_.turn_angle;
+      if (noise_.turn_sigma_deg > 0.0) angle += noise_.turn_sigma_deg * noise_rng_.normal();
+      const double sign = action == Action::TurnLeft ? 1.0 : -1.0;
+      state_.yaw = wrap_angle(state_.yaw + sign * deg2rad(angle));
       break;
-    case Action::TurnRight:
-      state_.yaw = wrap_angle(state_.yaw - deg2rad(actions_.turn_angle));
-      break;
+    }
     case Action::LookUp:
     case Action::LookDown: {
       const double lim = deg2rad(actions_.max_tilt);

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,19 +21,33 @@ namespace beyond {
 
 class PrivilegedHandle;
 
+// EpisodicPose (the GPS+Compass reading) and ActuationNoise live in beyond/task/simulator.hpp.
+
 /// What the agent sees at one step.
 struct Observation {
   const Frame* frame = nullptr;  ///< the rendered sensors (depth, semantic) of this step
   int step = 0;                  ///< index of this observation (0 right after reset)
+  EpisodicPose gps_compass;      ///< true pose in the start frame (see EpisodicPose)
+  /// PointNav only: the goal position in the start frame (x, y, z as EpisodicPose), as
+  /// Habitat's PointGoal-with-GPS sensor; nullopt for ObjectNav.
+  std::optional<Vec3d> point_goal;
   /// Ground truth, only for agents whose preset is privileged; nullptr otherwise.
   const PrivilegedHandle* privileged = nullptr;
 };
 
 /// What the agent is told at the start of an episode.
 struct EpisodeInfo {
-  std::string target_category;  ///< the episode's object_category
-  SensorSpec sensor;            ///< its camera
-  ActionSpec actions;           ///< its action step sizes
+  std::string target_category;     ///< the episode's object_category ("" for PointNav)
+  SensorSpec sensor;               ///< its camera
+  ActionSpec actions;              ///< its action step sizes
+  std::string task = "objectnav";  ///< "objectnav" or "pointnav"
+  double success_distance = 0.1;   ///< the task's success distance (m)
+  /// The names of Frame::category indices (SceneAppearance::categories() of this scene: the
+  /// semantic sensor's label set); nullptr when the caller has none. Valid during the episode.
+  const std::vector<std::string>* semantic_labels = nullptr;
+  /// Per semantic label: 1 when it counts as the target category (the evaluator's own mapping
+  /// through the category table, the one First Target Observation uses).
+  std::vector<char> target_labels;
 };
 
 class Agent {
@@ -51,7 +66,7 @@ class Agent {
 /// simulator query object).
 class PrivilegedHandle {
  public:
-  explicit PrivilegedHandle(const ObjectNavTask& task);
+  explicit PrivilegedHandle(const NavTask& task);
   /// The agent's true state.
   const AgentState& pose() const;
   /// Geodesic distance to the nearest view point from the current position.
@@ -65,17 +80,29 @@ class PrivilegedHandle {
   const ActionSpec& actions() const;
   /// The greedy geodesic follower's choice (see OracleAgent), searching `depth` actions ahead.
   Action best_next_action(int depth = 3) const;
+  /// Navmesh (Detour) shortest-path length between two points, Habitat's geodesic_distance:
+  /// nullopt when either is off the mesh or there is no path. For followers to an arbitrary point
+  /// goal (e.g. BEyond with Oracle), where building an exact field per goal would be too slow.
+  std::optional<double> path_distance(const Vec3f& from, const Vec3f& to) const;
+  /// The corners of that path (empty when there is none).
+  std::vector<Vec3f> path(const Vec3f& from, const Vec3f& to) const;
+  /// Habitat's is_navigable on the task's navmesh.
+  bool is_navigable(const Vec3f& p) const;
+  /// The true start state of the episode (to turn an EpisodicPose into world coordinates).
+  const AgentState& start() const;
 
  private:
-  const ObjectNavTask* task_;
+  const NavTask* task_;
 };
 
-/// A pipeline preset: {"agent": name, "privileged": bool, "params": {...}}.
+/// A pipeline preset: {"agent": name, "privileged": bool, "params": {...},
+/// "actuation": {"forward_sigma": .., "drift_sigma_deg": .., "turn_sigma_deg": ..}}.
 struct PipelinePreset {
   std::string agent;        ///< "random", "forward-only" or "oracle"
   bool privileged = false;  ///< grant the PrivilegedHandle
   json params = json::object();
-  std::string source;  ///< the name or the file it came from
+  ActuationNoise actuation;  ///< evaluator-side motion noise (default none)
+  std::string source;        ///< the name or the file it came from
 };
 json to_json(const PipelinePreset& p);
 /// A preset name ("random", "forward-only", "oracle"; oracle gets privileged) or the path of a

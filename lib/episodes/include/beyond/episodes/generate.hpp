@@ -55,6 +55,9 @@ struct RejectionCounts {
   uint64_t other_floor = 0;    ///< |Δy| to the nearest view point above same_floor_max_dy
   uint64_t stop_succeeds = 0;  ///< STOP at the start would succeed (stop_must_fail bins)
   uint64_t path_failed = 0;    ///< Detour baseline only: partial / failed path queries
+  /// PointNav: goal points given up on (no start region in the bin, or a start slot ran out of
+  /// retries around it); counted apart from candidate starts.
+  uint64_t goal_unusable = 0;
   RejectionCounts& operator+=(const RejectionCounts& o);
   uint64_t total() const;
   json to_json() const;
@@ -62,10 +65,11 @@ struct RejectionCounts {
 
 /// One (bin, class, scene) cell of the generation.
 struct CellReport {
-  std::string bin, category, scene;
+  std::string bin, category, scene;  ///< category: the goal class, "point" for PointNav
   int requested = 0;
   int generated = 0;
   uint64_t candidates = 0;  ///< starts drawn
+  uint64_t goals = 0;       ///< PointNav: goal points drawn (one geodesic field each)
   RejectionCounts rejected;
   std::string note;  ///< why a cell is short or empty ("" when full)
 };
@@ -98,9 +102,38 @@ struct GeneratedSets {
 };
 
 /// Generates every bin of `spec` over `scene_paths` (each loaded with load_scene).
+///
+/// spec.task "objectnav": see the file comment. spec.task "pointnav": Habitat PointNav sets
+/// (generate_pointnav_sets below).
 /// @throws InputError for unreadable scenes, UsageError for an unknown agent or class.
 GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
                                     const EpisodeSpec& spec, const GenerateOptions& options);
+
+/// Habitat PointNav sets, one per bin, spec.pointnav_episodes_per_set() episodes per bin and scene
+/// (classes are ignored). Habitat's PointNav generator rules (objectnav-spec.md §6): start and goal
+/// on the same floor (|Δy| <= same_floor_max_dy), start on an island of radius >=
+/// min_island_radius, finite geodesic inside the bin, geodesic/euclidean > min_ratio (hard filter),
+/// stop_must_fail, max_retries candidate starts per episode.
+///
+/// Method: the episodes of a (scene, bin) come in groups of spec.starts_per_goal. A group draws a
+/// goal point uniformly by area over the allowed islands, builds ONE exact single-source
+/// GeodesicField from it, prunes the triangles whose distance interval misses the bin or whose
+/// height misses the goal's floor, and draws its starts from the rest (uniform by area over what
+/// is left, as for ObjectNav). A goal without any start region, or one around which a start slot
+/// runs out of retries, is given up (RejectionCounts::goal_unusable) and the group's remaining
+/// episodes go to a new goal, up to spec.max_goal_retries goals. Several episodes therefore share
+/// one goal point, which is also what the evaluator caches (one field per goal point).
+///
+/// Episodes: goals [{position, radius: null}], start_position, start_rotation (random yaw),
+/// info {geodesic_distance, euclidean_distance, bin}, no goals_by_category or category maps;
+/// episode_id "<group * starts_per_goal + index in group>".
+///
+/// Determinism: group g of (scene, bin) draws from Rng(derive_seed(seed, "pointnav|<scene>|<bin>|
+/// <g>")) alone, so output bytes do not depend on the thread count.
+/// DistanceMethod::kDetourPerQuery measures each candidate with a Detour path instead (no field,
+/// no pruning; Habitat's way, for comparison).
+GeneratedSets generate_pointnav_sets(const std::vector<fs::path>& scene_paths,
+                                     const EpisodeSpec& spec, const GenerateOptions& options);
 
 /// Writes `<out>/<bin>/<bin>.json.gz` + `<out>/<bin>/content/<scene>.json.gz` per bin and
 /// `<out>/summary.json`; every file atomically.

@@ -37,11 +37,22 @@ struct EpisodeSpec {
   double same_floor_max_dy = 0.5;           ///< |start.y - goal.y| limit, metres
   double min_island_radius = 1.5;           ///< start island radius lower bound, metres
   int max_retries = 2000;                   ///< candidate starts drawn per episode before giving up
+  /// PointNav: episodes per bin per scene; 0 = episodes_per_class x max(1, classes.size()) (the
+  /// size of the matching ObjectNav set).
+  int episodes_per_set = 0;
+  /// PointNav: episodes drawn around one goal point (one geodesic field each); the evaluator
+  /// caches one field per goal point, so sharing goals makes evaluation cheaper too.
+  int starts_per_goal = 8;
+  /// PointNav: goal points tried per group of starts_per_goal episodes before giving up.
+  int max_goal_retries = 100;
   ViewPointSpec view_points;
   std::vector<EpisodeBin> bins;
 
   /// Reads and validates a spec file; InputError names the file and field (empty or inverted
   /// bins, overlapping bins of one group, unknown keys, counts out of range).
+  /// PointNav: the episodes per bin per scene this spec asks for (see episodes_per_set).
+  int pointnav_episodes_per_set() const;
+
   static EpisodeSpec from_json_file(const fs::path& path);
   static EpisodeSpec from_json(const json& j, const std::string& source);
   json to_json() const;

@@ -5,6 +5,15 @@
 /// Determinism: each episode's agent seed is derive_seed(seed, scene_id + "/" + episode_id), and
 /// everything else an episode does depends only on the scene and the episode, so the set of
 /// result lines is the same for any thread count (their order in the file may differ).
+/// Tasks: an ObjectNav dataset runs ObjectNavTask (TaskConfig::objectnav()); a PointNav dataset
+/// (goals[0].position, no object_category) runs PointNavTask (TaskConfig::pointnav()) with one
+/// PointGoalFields cache per scene, the observation's point_goal filled and FTO -1. Every result
+/// line names its "task". Actuation noise (PipelinePreset::actuation) is seeded per episode with
+/// derive_seed(seed, scene_id + "/" + episode_id + "/actuation").
+/// Trajectories (record_trajectories): each line gets "trajectory": {"positions": [[x,y,z],..],
+/// "yaws": [..], "actions": [..]}: positions[0] / yaws[0] the state right after reset,
+/// positions[i+1] / yaws[i+1] the state after actions[i] (Habitat action ids); positions and
+/// yaws rounded to 1e-4 (m, rad).
 /// Resume: finished episodes (key scene_id + "/" + episode_id) are skipped; a truncated last
 /// line is dropped; a run directory whose manifest fingerprint differs is refused.
 #include <beyond/agents/agent.hpp>
@@ -13,6 +22,8 @@
 #include <beyond/render/camera.hpp>
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,11 +48,15 @@ struct EvalOptions {
   int threads = 0;                                      ///< 0 = all cores
   bool resume = false;
   Shard shard;
-  int max_episodes = 0;              ///< 0 = all (of the shard)
+  int max_episodes = 0;  ///< 0 = all (of the shard); else this many, spread evenly over the order
   std::vector<std::string> classes;  ///< only these categories; empty = all
   uint64_t seed = 1;
+  bool record_trajectories = false;  ///< --record trajectories (part of the fingerprint)
   std::string tool_version = "unknown";
   bool progress = true;
+  /// Makes each worker's agent; empty = make_agent(pipeline). For embedding and tests (an agent
+  /// of one's own under the pipeline's name, privileges and actuation).
+  std::function<std::unique_ptr<Agent>(const PipelinePreset&)> agent_factory;
 };
 
 /// One summary cell: the means over valid episodes.
@@ -53,11 +68,16 @@ struct SummaryRow {
 };
 
 struct EvalSummary {
-  std::vector<SummaryRow> rows;  ///< per (bin, category) sorted, then per bin "all", then all/all
-  int selected = 0;              ///< episodes of this run (after classes, shard, max)
-  int skipped = 0;               ///< already in results.jsonl (resume)
-  int ran = 0;                   ///< run now
-  double seconds = 0;
+  std::vector<SummaryRow> rows;    ///< per (bin, category) sorted, then per bin "all", then all/all
+  int selected = 0;                ///< episodes of this run (after classes, shard, max)
+  int skipped = 0;                 ///< already in results.jsonl (resume)
+  int ran = 0;                     ///< run now
+  std::string task = "objectnav";  ///< "objectnav" or "pointnav"
+  long long steps = 0;             ///< agent steps (actions) of the episodes run now
+  double seconds = 0;              ///< wall time of run_eval
+  /// Wall time in the episode loops: no scene loading and no ObjectNav fields (built before), but
+  /// the PointNav fields (built on first use inside them).
+  double episode_seconds = 0;
   json to_json() const;
   std::string table() const;  ///< Markdown
 };

@@ -30,9 +30,11 @@
 #include <beyond/task/measures.hpp>
 #include <beyond/task/simulator.hpp>
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -126,8 +128,19 @@ class NavTask {
   /// Geodesic distance from the agent's current position to the goal (Ok status only when the
   /// goal is reachable). For oracle agents and diagnostics; the measures do not need it.
   GeodesicResult distance_to_goal() const;
+  /// The same distance from any point p (what distance_to_goal() measures from the agent).
+  GeodesicResult distance_from(const Vec3f& p) const { return goal_distance(p); }
+  /// The state right after the last reset (the agent on the navmesh, start heading).
+  const AgentState& start_state() const { return start_; }
+  /// The success distance of the current episode (m).
+  double success_distance() const { return episode_success_distance(); }
   /// The measures so far; final once done().
   EpisodeMeasures measures() const;
+  /// Sets the simulator's actuation noise and reseeds it (Simulator::set_actuation_noise); call
+  /// before reset() for each episode. Default: none.
+  void set_actuation_noise(const ActuationNoise& noise, uint64_t seed) {
+    sim_.set_actuation_noise(noise, seed);
+  }
 
  protected:
   NavTask(const NavMesh& navmesh, const TaskConfig& config);
@@ -155,6 +168,7 @@ class NavTask {
   int fto_ = -1;
   double path_length_ = 0.0;
   StepResult last_;
+  AgentState start_;
   std::string invalid_reason_ = "not_reset";
   double d_init_ = 0.0;
   GeodesicResult current_;         ///< distance at the current position
@@ -185,14 +199,48 @@ class ObjectNavTask : public NavTask {
   std::vector<Aabb> goal_boxes_;
 };
 
+/// The exact single-source geodesic fields of PointNav goal points on one walkable mesh, shared
+/// read-only by the workers of a scene (as GoalFields for ObjectNav): a field is built on the
+/// first get() of its goal point (under a per-point lock: concurrent first uses build it once)
+/// and kept while any caller holds it, so episodes that share a goal point build it once when
+/// they run one after the other (or at the same time). Only the fields in use stay in memory.
+/// A field depends only on the mesh, the point and the options: results do not depend on which
+/// thread built it, or how often.
+class PointGoalFields {
+ public:
+  explicit PointGoalFields(const TriMesh& walkable, const GeodesicOptions& options = {});
+  ~PointGoalFields();
+  PointGoalFields(const PointGoalFields&) = delete;
+  PointGoalFields& operator=(const PointGoalFields&) = delete;
+
+  /// The field whose single source is `goal` (keyed by its exact float coordinates). Thread-safe.
+  std::shared_ptr<const GeodesicField> get(const Vec3f& goal) const;
+  /// Fields built so far (a point built again after all its users let go counts again).
+  std::size_t builds() const;
+  const TriMesh& mesh() const { return mesh_; }
+
+ private:
+  struct Entry;
+  TriMesh mesh_;
+  GeodesicOptions options_;
+  mutable std::mutex mutex_;
+  mutable std::map<std::array<uint32_t, 3>, std::shared_ptr<Entry>> entries_;
+  mutable std::size_t builds_ = 0;
+};
+
 /// PointNav: the goal is episode.goals[0].position; the distance is the exact geodesic of a
-/// single-source field built at each reset on the walkable mesh (about 0.5 s on a 7k-triangle
-/// floor, see geodesic.hpp; no Detour search). Success distance: config().success_distance
-/// (Habitat's PointNav default 0.2 m, TaskConfig::pointnav()), or the goal's radius when
-/// use_episode_radius is set and the goal has one.
+/// single-source field from the goal snapped onto the navmesh (no Detour search). Building one
+/// costs about 0.5 s on a 7k-triangle floor (see geodesic.hpp), so the fields come from a
+/// PointGoalFields cache, shared by the tasks of a scene; the first constructor makes a private
+/// one. Success distance: config().success_distance (Habitat's PointNav default 0.2 m,
+/// TaskConfig::pointnav()), or the goal's radius when use_episode_radius is set and the goal has
+/// one.
 class PointNavTask : public NavTask {
  public:
   PointNavTask(const NavMesh& navmesh, const TriMesh& walkable,
+               const TaskConfig& config = TaskConfig::pointnav());
+  /// `fields` must outlive the task and hold the navmesh's walkable mesh.
+  PointNavTask(const NavMesh& navmesh, const PointGoalFields& fields,
                const TaskConfig& config = TaskConfig::pointnav());
   /// The goal point of the current episode.
   const std::optional<Vec3f>& goal_point() const { return goal_point_; }
@@ -204,10 +252,11 @@ class PointNavTask : public NavTask {
   double episode_success_distance() const override;
 
  private:
-  TriMesh walkable_;
+  std::unique_ptr<PointGoalFields> own_fields_;
+  const PointGoalFields* fields_;
   std::optional<Vec3f> goal_point_;
   std::optional<double> goal_radius_;
-  std::unique_ptr<GeodesicField> field_;
+  std::shared_ptr<const GeodesicField> field_;
 };
 
 }  // namespace beyond

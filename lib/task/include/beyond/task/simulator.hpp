@@ -17,8 +17,11 @@
 /// make one per worker. The NavMesh it was made from is shared read-only (copies share data).
 #include <beyond/core/io.hpp>
 #include <beyond/core/math.hpp>
+#include <beyond/core/rng.hpp>
 #include <beyond/nav/navmesh.hpp>
+#include <beyond/render/camera.hpp>
 
+#include <cstdint>
 #include <string>
 
 namespace beyond {
@@ -77,12 +80,57 @@ struct AgentState {
   Eigen::Vector4d rotation_xyzw() const;
 };
 
+/// The camera pose render() takes for the agent in state `s` (its position, yaw and tilt).
+inline CameraPose camera_pose(const AgentState& s) {
+  CameraPose pose;
+  pose.position = s.position;
+  pose.yaw = static_cast<float>(s.yaw);
+  pose.tilt = static_cast<float>(s.tilt);
+  return pose;
+}
+
 /// The heading (radians, [-pi, pi)) of a Habitat rotation [x, y, z, w]: the yaw of the rotated
 /// forward vector (0, 0, -1) projected on XZ. Exactly inverts yaw_to_quat_xyzw up to rounding;
 /// 0 for a zero quaternion or a rotation that points the forward vector straight up or down.
 double yaw_from_quat_xyzw(const Eigen::Vector4d& q);
 /// `angle` wrapped into [-pi, pi).
 double wrap_angle(double angle);
+
+/// Where the agent is relative to where its episode started: Habitat's EpisodicGPS and
+/// Compass sensors, which the ObjectNav and PointNav challenges give every agent (so this is
+/// not privileged). The start frame: origin at the start position, -z along the start heading,
+/// x to the right, y up (metres); yaw is the heading minus the start heading (radians, [-pi, pi),
+/// > 0 = turned left). The evaluator fills it from the true state; noisy odometry is a module
+/// of the agent's own (it may ignore this and integrate its own estimate).
+struct EpisodicPose {
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+  double yaw = 0.0;
+};
+
+/// World point `p` in the start frame of `start` (see EpisodicPose): the offset from the start
+/// position rotated by -start.yaw about +Y.
+Vec3d to_start_frame(const AgentState& start, const Vec3d& p);
+/// The pose of `now` in the start frame of `start`: position to_start_frame(start, now.position),
+/// yaw wrap_angle(now.yaw - start.yaw). The inverse is from_start_frame.
+EpisodicPose episodic_pose(const AgentState& start, const AgentState& now);
+/// The world point of start-frame coordinates `local` (inverse of to_start_frame).
+Vec3d from_start_frame(const AgentState& start, const Vec3d& local);
+
+/// Actuation noise, applied by the simulator (not by the agent): each MOVE_FORWARD commands
+/// forward_step_size * max(0, 1 + N(0, forward_sigma)) along the heading rotated by
+/// N(0, drift_sigma_deg) (the body heading itself does not change); each turn turns
+/// turn_angle + N(0, turn_sigma_deg). Looks are exact. The collision rule compares the moved
+/// distance with the noisy commanded one. All zero (the default) = noiseless, exactly as before.
+struct ActuationNoise {
+  double forward_sigma = 0.0;    ///< relative, [0, 1]
+  double drift_sigma_deg = 0.0;  ///< heading error of a forward step (degrees, [0, 45])
+  double turn_sigma_deg = 0.0;   ///< degrees, [0, 45]
+  bool enabled() const {
+    return forward_sigma > 0.0 || drift_sigma_deg > 0.0 || turn_sigma_deg > 0.0;
+  }
+};
 
 /// Habitat's collision rule on the squared commanded and actually moved distances (m²):
 /// moved_sq + 1e-5 < commanded_sq.
@@ -110,6 +158,13 @@ class Simulator {
   ResetResult reset(const Vec3f& position, double yaw);
   /// Executes one action. STOP does nothing here (the task ends the episode).
   StepResult step(Action action);
+  /// Sets the actuation noise and reseeds its generator (the evaluator does this before each
+  /// episode, with a seed derived from the run seed and the episode). Each noisy draw comes from
+  /// this generator in step order: forward (when forward_sigma > 0), then drift (when
+  /// drift_sigma_deg > 0) for MOVE_FORWARD; one draw per turn when turn_sigma_deg > 0. reset()
+  /// does not touch it. Throws InputError for a negative or non-finite sigma.
+  void set_actuation_noise(const ActuationNoise& noise, uint64_t seed);
+  const ActuationNoise& actuation_noise() const { return noise_; }
 
   const AgentState& state() const { return state_; }
   /// False after a reset to a point with no navmesh in the snap box.
@@ -124,6 +179,8 @@ class Simulator {
   ActionSpec actions_;
   AgentState state_;
   bool on_navmesh_ = false;
+  ActuationNoise noise_;
+  Rng noise_rng_{0};
 };
 
 }  // namespace beyond

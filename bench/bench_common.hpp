@@ -1,0 +1,47 @@
+#pragma once
+// Helpers shared by the bench/*.cpp executables.
+#include <beyond/core/rng.hpp>
+#include <beyond/render/camera.hpp>
+#include <beyond/scene/procgen.hpp>
+#include <beyond/scene/scene.hpp>
+
+#include <cmath>
+#include <vector>
+
+namespace beyond::bench {
+
+/// The generated demo house the sensor and mapping benches share.
+inline Scene bench_house() {
+  return generate_house("bench", derive_seed(1, 0));
+}
+
+/// A free floor point of each room (away from furniture), yaws spread around the circle.
+inline std::vector<CameraPose> room_poses(const Scene& s) {
+  std::vector<CameraPose> poses;
+  int k = 0;
+  for (const Room& r : s.rooms) {
+    if (r.footprint.empty()) continue;
+    Vec2f lo = r.footprint[0], hi = r.footprint[0];
+    for (const Vec2f& p : r.footprint) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    bool placed = false;
+    for (int gy = 1; gy < 6 && !placed; ++gy)
+      for (int gx = 1; gx < 6 && !placed; ++gx) {
+        const float x = lo.x() + (hi.x() - lo.x()) * static_cast<float>(gx) / 6.f;
+        const float z = lo.y() + (hi.y() - lo.y()) * static_cast<float>(gy) / 6.f;
+        bool free = true;
+        for (const SceneObject& o : s.objects)
+          if (x > o.box.lo.x() - 0.4f && x < o.box.hi.x() + 0.4f && z > o.box.lo.z() - 0.4f &&
+              z < o.box.hi.z() + 0.4f)
+            free = false;
+        if (!free) continue;
+        CameraPose p;
+        p.position = Vec3f(x, s.floors.empty() ? 0.f : s.floors[0].y, z);
+        p.yaw = static_cast<float>(std::fmod(1.1 * k++, 2 * 3.14159265358979323846));
+        poses.push_back(p);
+        placed = true;
+      }
+  }
+  return poses;
+}
+
+}  // namespace beyond::bench

@@ -1,0 +1,138 @@
+// Steps per second of the modular pipelines (frontier, beyond-oracle) on a demo house, with the
+// share of time per module: render (the evaluator's sensors), perception noise, localisation,
+// mapping (projection + semantic and occupancy updates) and planning (goal selection and
+// navigation), from the agents' own steady_clock accounting (modules.hpp). One thread.
+//
+// Usage: bench_pipelines [EPISODES_DIR [SCENES_DIR [MAX_EPISODES]]]
+//   defaults: <source>/episodes/demo/set0, <source>/datasets, 24 (generate them with `make demo`)
+// Set BENCH_VERBOSE=1 to print each episode's outcome and the agent's stop reason.
+#include <beyond/agents/pipelines.hpp>
+#include <beyond/core/rng.hpp>
+#include <beyond/core/table.hpp>
+#include <beyond/nav/agent.hpp>
+#include <beyond/render/ray_scene.hpp>
+#include <beyond/render/sensors.hpp>
+#include <beyond/scene/categories.hpp>
+#include <beyond/scene/io.hpp>
+#include <beyond/task/habitat_io.hpp>
+#include <beyond/task/objectnav_task.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <set>
+
+using namespace beyond;
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const fs::path episodes =
+      argc > 1 ? fs::path(argv[1]) : fs::path(BEYOND_SOURCE_DIR) / "episodes/demo/set0";
+  const fs::path scenes_dir =
+      argc > 2 ? fs::path(argv[2]) : fs::path(BEYOND_SOURCE_DIR) / "datasets";
+  const int max_episodes = argc > 3 ? std::atoi(argv[3]) : 24;
+  const bool verbose = std::getenv("BENCH_VERBOSE") != nullptr;
+  std::error_code ec;
+  if (!fs::exists(episodes, ec)) {
+    std::cout << "bench_pipelines: " << episodes.string()
+              << " not found (run `make demo` first); skipped\n";
+    return 0;
+  }
+  const EpisodeDataset dataset = read_dataset(episodes);
+  // The first scene's episodes, stable order, at most max_episodes.
+  std::vector<const Episode*> eps;
+  for (const auto& e : dataset.episodes)
+    if (e.scene_id == dataset.episodes.front().scene_id) eps.push_back(&e);
+  if (static_cast<int>(eps.size()) > max_episodes) eps.resize(static_cast<size_t>(max_episodes));
+  const std::string scene_id = eps.front()->scene_id;
+  const Scene scene = load_scene(scenes_dir / scene_id);
+  const NavMesh nav = NavMesh::build(scene, agent_preset("habitat-mp3d-2020").navmesh_settings());
+  GoalFields fields(nav.walkable_mesh(), dataset, scene_id);
+  std::set<std::string> keys;
+  for (const Episode* e : eps) keys.insert(goals_key(e->scene_id, e->object_category));
+  fields.build({keys.begin(), keys.end()});
+  const RayScene rays(scene);
+  const SceneAppearance look(scene);
+  const CategoryTable table = CategoryTable::thesis_default();
+  std::vector<const GoalCategory*> goal_of;
+  for (const auto& c : look.categories()) goal_of.push_back(table.goal_of_scene_category(c));
+  const SensorSpec sensor = sensor_preset("fast");
+  const Camera camera(sensor);
+  const TaskConfig config = TaskConfig::objectnav();
+  ObjectNavTask task(nav, fields, config, object_boxes(scene));
+
+  TextTable t;
+  t.header = {"pipeline",   "episodes",     "steps",   "steps/s",  "render",
+              "perception", "localisation", "mapping", "planning", "success"};
+  t.align = "lrrrrrrrrr";
+  for (const std::string name : {"frontier", "beyond-oracle"}) {
+    auto agent = make_modular_agent(resolve_pipeline(name));
+    double render_s = 0, act_s = 0, success = 0;
+    long steps = 0;
+    std::map<std::string, int> reasons;
+    for (const Episode* ep : eps) {
+      std::vector<char> is_target(goal_of.size(), 0);
+      const GoalCategory* target = table.find(ep->object_category);
+      for (size_t c = 0; c < is_target.size(); ++c)
+        is_target[c] =
+            target != nullptr ? goal_of[c] == target : look.categories()[c] == ep->object_category;
+      if (!task.reset(*ep)) continue;
+      EpisodeInfo info;
+      info.target_category = ep->object_category;
+      info.sensor = sensor;
+      info.actions = config.actions;
+      info.success_distance = task.success_distance();
+      info.semantic_labels = &look.categories();
+      info.target_labels = is_target;
+      agent->reset(info, derive_seed(1, ep->scene_id + "/" + ep->episode_id));
+      const PrivilegedHandle handle(task);
+      Frame frame;
+      while (!task.done()) {
+        const AgentState& s = task.state();
+        const CameraPose pose = camera_pose(s);
+        const double t0 = now_s();
+        render(rays, look, camera, pose, kSensorDepth | kSensorSemantic, frame);
+        const double t1 = now_s();
+        Observation obs;
+        obs.frame = &frame;
+        obs.step = task.steps();
+        obs.gps_compass = episodic_pose(task.start_state(), s);
+        obs.privileged = agent->needs_privileged() ? &handle : nullptr;
+        const Action a = agent->act(obs);
+        act_s += now_s() - t1;
+        render_s += t1 - t0;
+        ++steps;
+        task.step(a, false);
+      }
+      const EpisodeMeasures m = task.measures();
+      success += m.success;
+      reasons[agent->stop_reason().empty() ? "(max steps)" : agent->stop_reason()]++;
+      if (verbose)
+        std::printf("%s %s %-12s success %.0f dtg %.2f steps %d reason %s\n", name.c_str(),
+                    ep->episode_id.c_str(), ep->object_category.c_str(), m.success,
+                    m.distance_to_goal, m.steps, agent->stop_reason().c_str());
+    }
+    const ModuleTimes& mt = agent->module_times();
+    const double total = render_s + act_s;
+    auto pct = [&](double v) { return fmt(100.0 * v / total, 1) + "%"; };
+    t.add_row({name, std::to_string(eps.size()), std::to_string(steps), fmt(steps / total, 1),
+               pct(render_s), pct(mt.perception), pct(mt.localisation), pct(mt.mapping),
+               pct(mt.planning), fmt(success / static_cast<double>(eps.size()), 3)});
+    std::string rs;
+    for (const auto& [r, n] : reasons) rs += " " + r + "=" + std::to_string(n);
+    std::cout << name << " stop reasons:" << rs << "\n";
+  }
+  std::cout << "scene " << scene_id << ", sensor fast (" << sensor.width << "x" << sensor.height
+            << "), map 512x512 at 0.1 m, one thread\n"
+            << t.markdown();
+  return 0;
+}

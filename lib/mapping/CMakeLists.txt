@@ -1,0 +1,1 @@
+beyond_module(mapping DEPS beyond::render beyond::task)

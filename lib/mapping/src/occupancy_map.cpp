@@ -1,0 +1,420 @@
+#include <beyond/core/error.hpp>
+#include <beyond/mapping/occupancy_map.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace beyond {
+
+namespace {
+constexpr uint8_t kUnknown = static_cast<uint8_t>(CellState::Unknown);
+constexpr uint8_t kFree = static_cast<uint8_t>(CellState::Free);
+constexpr uint8_t kObstacle = static_cast<uint8_t>(CellState::Obstacle);
+
+void require(bool ok, const std::string& source, const char* field, const char* msg) {
+  if (!ok) throw InputError(source, field, msg);
+}
+}  // namespace
+
+void OccupancyConfig::validate(const std::string& source) const {
+  grid.validate(source + " grid");
+  auto fin = [](double v) { return std::isfinite(v); };
+  require(fin(agent_radius) && agent_radius >= 0, source, "agent_radius", "must be >= 0");
+  require(fin(floor_height) && floor_height >= 0, source, "floor_height", "must be >= 0");
+  require(fin(agent_height) && agent_height > floor_height, source, "agent_height",
+          "must be > floor_height");
+  require(fin(drop_height) && drop_height > 0, source, "drop_height", "must be > 0");
+  require(fin(max_range) && max_range > 0, source, "max_range", "must be > 0");
+  require(min_obstacle_points >= 1 && min_obstacle_points <= 65535, source, "min_obstacle_points",
+          "must be in [1, 65535]");
+  require(pixel_stride >= 1 && pixel_stride <= 64, source, "pixel_stride", "must be in [1, 64]");
+  require(fin(collision_depth) && collision_depth >= 0, source, "collision_depth", "must be >= 0");
+  require(fin(collision_half_width) && collision_half_width >= 0, source, "collision_half_width",
+          "must be >= 0");
+}
+
+OccupancyMap::OccupancyMap(OccupancyConfig config) : config_(std::move(config)) {
+  config_.validate();
+  cells_.assign(config_.grid.num_cells(), kUnknown);
+  row_min_ = col_min_ = std::numeric_limits<int>::max();
+  row_max_ = col_max_ = std::numeric_limits<int>::min();
+}
+
+double OccupancyMap::radius_cells() const {
+  return std::ceil(config_.agent_radius / config_.grid.resolution - 1e-9);
+}
+
+void OccupancyMap::touch(int row, int col) {
+  row_min_ = std::min(row_min_, row);
+  row_max_ = std::max(row_max_, row);
+  col_min_ = std::min(col_min_, col);
+  col_max_ = std::max(col_max_, col);
+}
+
+void OccupancyMap::set_free(size_t idx) {
+  uint8_t& s = cells_[idx];
+  if (s == kUnknown) {
+    s = kFree;
+    const Cell c = config_.grid.cell_at(idx);
+    touch(c.row, c.col);
+  }
+}
+
+void OccupancyMap::reset() {
+  if (row_min_ <= row_max_) {
+    const size_t n = static_cast<size_t>(config_.grid.size);
+    for (int r = row_min_; r <= row_max_; ++r) {
+      uint8_t* row = cells_.data() + static_cast<size_t>(r) * n;
+      std::fill(row + col_min_, row + col_max_ + 1, kUnknown);
+    }
+  }
+  row_min_ = col_min_ = std::numeric_limits<int>::max();
+  row_max_ = col_max_ = std::numeric_limits<int>::min();
+}
+
+void OccupancyMap::set(const Cell& c, CellState s) {
+  if (!geometry().inside(c)) return;
+  cells_[geometry().index(c)] = static_cast<uint8_t>(s);
+  touch(c.row, c.col);
+}
+
+void OccupancyMap::mark_footprint(const MapPose& pose) {
+  const GridGeometry& g = config_.grid;
+  const double r = std::max(config_.agent_radius, 0.5 * g.resolution);
+  const Cell lo = g.cell_of(pose.x - r, pose.z - r), hi = g.cell_of(pose.x + r, pose.z + r);
+  for (int row = std::max(0, lo.row); row <= std::min(g.size - 1, hi.row); ++row)
+    for (int col = std::max(0, lo.col); col <= std::min(g.size - 1, hi.col); ++col) {
+      const Vec2d c = g.center_of({row, col});
+      if (std::hypot(c.x() - pose.x, c.y() - pose.z) <= r) set_free(g.index({row, col}));
+    }
+  const Cell self = g.cell_of(pose.x, pose.z);
+  if (g.inside(self)) set_free(g.index(self));
+}
+
+void OccupancyMap::update(const PointCloud& cloud) {
+  const GridGeometry& g = config_.grid;
+  const size_t cells = g.num_cells();
+  if (hits_.size() != cells) hits_.assign(cells, 0);
+  if (hit_list_.capacity() < cloud.points.size()) hit_list_.reserve(cloud.points.size());
+  hit_list_.clear();
+  const MapPose& pose = cloud.pose;
+  const double sy = std::sin(pose.yaw), cyaw = std::cos(pose.yaw);
+  const float fx = static_cast<float>(-sy), fz = static_cast<float>(-cyaw);  // forward
+  const float rx = static_cast<float>(cyaw), rz = static_cast<float>(-sy);   // right
+  const float camx = static_cast<float>(cloud.camera.x()),
+              camz = static_cast<float>(cloud.camera.z());
+  const float floor_y = static_cast<float>(pose.y);
+  const float h_floor = static_cast<float>(config_.floor_height);
+  const float h_top = static_cast<float>(config_.agent_height);
+  const float h_drop = config_.mark_drops ? static_cast<float>(-config_.drop_height)
+                                          : -std::numeric_limits<float>::infinity();
+  const float inv_res = static_cast<float>(1.0 / g.resolution);
+  const int half = g.half(), size = g.size;
+
+  // The points used: every pixel_stride-th column of every pixel_stride-th row.
+  const int stride = config_.pixel_stride;
+  const int w = cloud.width, hgt = cloud.height;
+  const bool all = stride == 1 || w * hgt != static_cast<int>(cloud.points.size());
+  auto for_points = [&](auto&& fn) {
+    if (all) {
+      for (const MapPoint& p : cloud.points)
+        if (!fn(p)) return;
+      return;
+    }
+    for (int r = 0; r < hgt; r += stride)
+      for (int c = 0; c < w; c += stride)
+        if (!fn(cloud.points[static_cast<size_t>(r) * static_cast<size_t>(w) +
+                             static_cast<size_t>(c)]))
+          return;
+  };
+
+  // Bins over the horizontal angle a (right of the heading, radians), uniform in tan(a) when the
+  // view stays within +-84 degrees (then bins match the used image columns at tilt 0), else
+  // uniform in a over (-pi, pi].
+  // Every point lies on its pixel's ray (clipped ones too), and for a pinhole camera without roll
+  // the extreme directions are on the image border: scanning the used border pixels is enough.
+  bool use_tan = true;
+  float umax = 0.f;
+  auto scan = [&](const MapPoint& p) {
+    const float vx = p.x - camx, vz = p.z - camz;
+    const float fwd = vx * fx + vz * fz, lat = vx * rx + vz * rz;
+    if (vx * vx + vz * vz < 1e-12f) return true;  // straight up or down: no direction
+    if (fwd <= 0.1f * std::fabs(lat) || fwd <= 1e-6f) {
+      use_tan = false;
+      return false;
+    }
+    umax = std::max(umax, std::fabs(lat / fwd));
+    return true;
+  };
+  if (w * hgt == static_cast<int>(cloud.points.size()) && w > 0 && hgt > 0) {
+    const int last_c = ((w - 1) / stride) * stride, last_r = ((hgt - 1) / stride) * stride;
+    auto pt = [&](int r, int c) -> const MapPoint& {
+      return cloud.points[static_cast<size_t>(r) * static_cast<size_t>(w) + static_cast<size_t>(c)];
+    };
+    for (int r = 0; r < hgt && use_tan; r += stride) scan(pt(r, 0)) && scan(pt(r, last_c));
+    for (int c = 0; c < w && use_tan; c += stride) scan(pt(0, c)) && scan(pt(last_r, c));
+  } else {
+    for_points(scan);
+  }
+  // Enough bins that neighbouring rays are at most ~0.75 cells apart at max_range, and at least
+  // one per used image column; bins no used column falls in take their neighbours' distance.
+  const double span = use_tan ? 2.0 * std::atan(static_cast<double>(umax)) : 2.0 * M_PI;
+  const int bins = static_cast<int>(std::min<double>(
+      8192.0, std::max<double>({1.0, std::ceil(static_cast<double>(cloud.width) / stride),
+                                std::ceil(span * config_.max_range / (0.75 * g.resolution))})));
+  bin_obstacle_.assign(static_cast<size_t>(bins), std::numeric_limits<float>::infinity());
+  bin_seen_.assign(static_cast<size_t>(bins), -1.f);
+  const float bin_scale = use_tan ? (umax > 0.f ? bins / (2.f * umax * 1.0001f) : 0.f)
+                                  : static_cast<float>(bins / (2.0 * M_PI * 1.0001));
+  auto bin_of = [&](float fwd, float lat) {
+    const float u = use_tan ? lat / fwd + umax : std::atan2(lat, fwd) + static_cast<float>(M_PI);
+    int b = static_cast<int>(u * bin_scale);
+    return std::min(std::max(b, 0), bins - 1);
+  };
+
+  for_points([&](const MapPoint& p) {
+    if (p.flags & kPointClippedNear) return true;
+    const float vx = p.x - camx, vz = p.z - camz;
+    const float fwd = vx * fx + vz * fz, lat = vx * rx + vz * rz;
+    const float hd2 = vx * vx + vz * vz;  // squared horizontal distance (sqrt per bin only)
+    const size_t b = static_cast<size_t>(bin_of(fwd, lat));
+    if (p.flags & kPointClippedFar) {
+      bin_seen_[b] = std::max(bin_seen_[b], hd2);
+      return true;
+    }
+    const float h = p.y - floor_y;
+    const bool obstacle = (h > h_floor && h <= h_top) || h < h_drop;
+    if (!obstacle) {
+      bin_seen_[b] = std::max(bin_seen_[b], hd2);
+      return true;
+    }
+    bin_obstacle_[b] = std::min(bin_obstacle_[b], hd2);
+    const int col = static_cast<int>(std::floor(p.x * inv_res + 0.5f)) + half;
+    const int row = static_cast<int>(std::floor(p.z * inv_res + 0.5f)) + half;
+    if (row < 0 || col < 0 || row >= size || col >= size) return true;
+    const size_t idx =
+        static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col);
+    if (hits_[idx] == 0) hit_list_.push_back(static_cast<uint32_t>(idx));
+    if (hits_[idx] < 65535) ++hits_[idx];
+    return true;
+  });
+
+  // Free distance per bin (metres; -1 = no point in the bin), reusing bin_seen_.
+  const float step = 0.5f * static_cast<float>(g.resolution);
+  for (size_t b = 0; b < static_cast<size_t>(bins); ++b) {
+    const float obst = bin_obstacle_[b];
+    bin_seen_[b] = std::isfinite(obst)   ? std::max(0.f, std::sqrt(obst) - step)
+                   : bin_seen_[b] >= 0.f ? std::sqrt(bin_seen_[b])
+                                         : -1.f;
+  }
+  // Empty bins between two filled ones take the smaller of their nearest filled neighbours.
+  {
+    int left = -1;
+    for (int b = 0; b < bins; ++b) {
+      if (bin_seen_[static_cast<size_t>(b)] < 0.f) continue;
+      if (left >= 0 && b > left + 1) {
+        const float d =
+            std::min(bin_seen_[static_cast<size_t>(left)], bin_seen_[static_cast<size_t>(b)]);
+        for (int e = left + 1; e < b; ++e) bin_seen_[static_cast<size_t>(e)] = d;
+      }
+      left = b;
+    }
+  }
+  // Free rays.
+  const float max_range = static_cast<float>(config_.max_range);
+  for (int b = 0; b < bins; ++b) {
+    const float d = std::min(bin_seen_[static_cast<size_t>(b)], max_range);
+    if (!(d > 0.f)) continue;
+    const float u = (static_cast<float>(b) + 0.5f) / bin_scale;
+    float dfx, dlat;
+    if (use_tan) {
+      const float t = u - umax;
+      const float inv = 1.f / std::sqrt(1.f + t * t);
+      dfx = inv;
+      dlat = t * inv;
+    } else {
+      const float a = u - static_cast<float>(M_PI);
+      dfx = std::cos(a);
+      dlat = std::sin(a);
+    }
+    const float dx = dfx * fx + dlat * rx, dz = dfx * fz + dlat * rz;
+    const int n = static_cast<int>(d / step);
+    for (int i = 0; i <= n; ++i) {
+      const float s = std::min(d, static_cast<float>(i) * step);
+      const float x = camx + s * dx, z = camz + s * dz;
+      const int col = static_cast<int>(std::floor(x * inv_res + 0.5f)) + half;
+      const int row = static_cast<int>(std::floor(z * inv_res + 0.5f)) + half;
+      if (row < 0 || col < 0 || row >= size || col >= size) break;
+      set_free(static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col));
+    }
+  }
+
+  // Obstacles.
+  const uint16_t min_pts = static_cast<uint16_t>(config_.min_obstacle_points);
+  for (uint32_t idx : hit_list_) {
+    if (hits_[idx] >= min_pts) {
+      cells_[idx] = kObstacle;
+      const Cell c = g.cell_at(idx);
+      touch(c.row, c.col);
+    }
+    hits_[idx] = 0;
+  }
+  hit_list_.clear();
+
+  mark_footprint(pose);
+}
+
+void OccupancyMap::mark_collision(const MapPose& pose) {
+  const GridGeometry& g = config_.grid;
+  const double fx = -std::sin(pose.yaw), fz = -std::cos(pose.yaw);
+  const double rx = std::cos(pose.yaw), rz = -std::sin(pose.yaw);
+  const double a0 = config_.agent_radius, a1 = config_.agent_radius + config_.collision_depth;
+  const double w = config_.collision_half_width;
+  double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300;
+  for (double a : {a0, a1})
+    for (double l : {-w, w}) {
+      const double x = pose.x + a * fx + l * rx, z = pose.z + a * fz + l * rz;
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      zmin = std::min(zmin, z);
+      zmax = std::max(zmax, z);
+    }
+  const Cell lo = g.cell_of(xmin, zmin), hi = g.cell_of(xmax, zmax);
+  const double tol = 1e-9;
+  for (int row = std::max(0, lo.row); row <= std::min(g.size - 1, hi.row); ++row)
+    for (int col = std::max(0, lo.col); col <= std::min(g.size - 1, hi.col); ++col) {
+      const Vec2d c = g.center_of({row, col});
+      const double vx = c.x() - pose.x, vz = c.y() - pose.z;
+      const double along = vx * fx + vz * fz, lat = vx * rx + vz * rz;
+      if (along >= a0 - tol && along <= a1 + tol && std::fabs(lat) <= w + tol)
+        set({row, col}, CellState::Obstacle);
+    }
+  // On a coarse grid no centre may fall in the band: always mark the band's middle cell.
+  const double am = 0.5 * (a0 + a1);
+  set(g.cell_of(pose.x + am * fx, pose.z + am * fz), CellState::Obstacle);
+}
+
+int OccupancyMap::clear_obstacles(double x, double z, double radius, bool inside) {
+  if (row_min_ > row_max_) return 0;
+  const GridGeometry& g = config_.grid;
+  int r0 = row_min_, r1 = row_max_, c0 = col_min_, c1 = col_max_;
+  if (inside) {
+    const Cell lo = g.cell_of(x - radius, z - radius), hi = g.cell_of(x + radius, z + radius);
+    r0 = std::max(r0, lo.row);
+    r1 = std::min(r1, hi.row);
+    c0 = std::max(c0, lo.col);
+    c1 = std::min(c1, hi.col);
+  }
+  int cleared = 0;
+  for (int row = r0; row <= r1; ++row)
+    for (int col = c0; col <= c1; ++col) {
+      uint8_t& s = cells_[g.index({row, col})];
+      if (s != kObstacle) continue;
+      const Vec2d c = g.center_of({row, col});
+      const double d = std::hypot(c.x() - x, c.y() - z);
+      if (inside ? d <= radius : d > radius) {
+        s = kUnknown;
+        ++cleared;
+      }
+    }
+  return cleared;
+}
+
+bool OccupancyMap::is_frontier(const Cell& c) const {
+  if (state(c) != CellState::Free) return false;
+  static const int d4[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+  static const int d8[4][2] = {{-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
+  const GridGeometry& g = geometry();
+  for (const auto& d : d4) {
+    const Cell n{c.row + d[0], c.col + d[1]};
+    if (g.inside(n) && cells_[g.index(n)] == kUnknown) return true;
+  }
+  if (config_.frontier_8_connected)
+    for (const auto& d : d8) {
+      const Cell n{c.row + d[0], c.col + d[1]};
+      if (g.inside(n) && cells_[g.index(n)] == kUnknown) return true;
+    }
+  return false;
+}
+
+void OccupancyMap::frontier_cells(std::vector<Cell>& out) const {
+  out.clear();
+  if (row_min_ > row_max_) return;
+  for (int row = row_min_; row <= row_max_; ++row)
+    for (int col = col_min_; col <= col_max_; ++col)
+      if (is_frontier({row, col})) out.push_back({row, col});
+}
+
+std::vector<FrontierCluster> OccupancyMap::frontier_clusters(int min_size) const {
+  std::vector<FrontierCluster> result;
+  if (row_min_ > row_max_) return result;
+  const int h = row_max_ - row_min_ + 1, w = col_max_ - col_min_ + 1;
+  // 0 = not frontier, 1 = frontier unvisited, 2 = visited.
+  std::vector<uint8_t> mark(static_cast<size_t>(h) * static_cast<size_t>(w), 0);
+  auto at = [&](int r, int c) -> uint8_t& {
+    return mark[static_cast<size_t>(r - row_min_) * static_cast<size_t>(w) +
+                static_cast<size_t>(c - col_min_)];
+  };
+  for (int r = row_min_; r <= row_max_; ++r)
+    for (int c = col_min_; c <= col_max_; ++c)
+      if (is_frontier({r, c})) at(r, c) = 1;
+  std::vector<Cell> stack;
+  for (int r = row_min_; r <= row_max_; ++r)
+    for (int c = col_min_; c <= col_max_; ++c) {
+      if (at(r, c) != 1) continue;
+      FrontierCluster fc;
+      stack.assign(1, Cell{r, c});
+      at(r, c) = 2;
+      while (!stack.empty()) {
+        const Cell cur = stack.back();
+        stack.pop_back();
+        fc.cells.push_back(cur);
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int nr = cur.row + dr, nc = cur.col + dc;
+            if ((dr == 0 && dc == 0) || nr < row_min_ || nr > row_max_ || nc < col_min_ ||
+                nc > col_max_)
+              continue;
+            if (at(nr, nc) == 1) {
+              at(nr, nc) = 2;
+              stack.push_back({nr, nc});
+            }
+          }
+      }
+      fc.size = static_cast<int>(fc.cells.size());
+      if (fc.size < min_size) continue;
+      std::sort(fc.cells.begin(), fc.cells.end(), [](const Cell& a, const Cell& b) {
+        return a.row != b.row ? a.row < b.row : a.col < b.col;
+      });
+      Vec2d sum = Vec2d::Zero();
+      for (const Cell& x : fc.cells) sum += Vec2d(x.row, x.col);
+      fc.centroid = sum / fc.size;
+      fc.centroid_xz = Vec2d((fc.centroid.y() - geometry().half()) * geometry().resolution,
+                             (fc.centroid.x() - geometry().half()) * geometry().resolution);
+      double best = 1e300;
+      for (const Cell& x : fc.cells) {
+        const double d = (Vec2d(x.row, x.col) - fc.centroid).squaredNorm();
+        if (d < best) {
+          best = d;
+          fc.nearest_to_centroid = x;
+        }
+      }
+      result.push_back(std::move(fc));
+    }
+  std::stable_sort(
+      result.begin(), result.end(),
+      [](const FrontierCluster& a, const FrontierCluster& b) { return a.size > b.size; });
+  return result;
+}
+
+void OccupancyMap::blocked_grid(Grid<uint8_t>& out, bool unknown_blocked) const {
+  const int n = config_.grid.size;
+  out.rows = n;
+  out.cols = n;
+  out.data.resize(cells_.size());
+  for (size_t i = 0; i < cells_.size(); ++i)
+    out.data[i] = cells_[i] == kObstacle || (unknown_blocked && cells_[i] == kUnknown) ? 1 : 0;
+}
+
+}  // namespace beyond

@@ -1,0 +1,337 @@
+#include <beyond/mapping/planners.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace beyond {
+
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr int kDr[8] = {-1, 1, 0, 0, -1, -1, 1, 1};
+constexpr int kDc[8] = {0, 0, -1, 1, -1, 1, -1, 1};
+}  // namespace
+
+void inflate(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out) {
+  const int rows = blocked.rows, cols = blocked.cols;
+  out.rows = rows;
+  out.cols = cols;
+  out.data.resize(blocked.data.size());
+  if (!(radius_cells > 0.0)) {
+    std::copy(blocked.data.begin(), blocked.data.end(), out.data.begin());
+    return;
+  }
+  const int rad = static_cast<int>(std::floor(radius_cells + 1e-9));
+  std::vector<int> span(static_cast<size_t>(rad) + 1);
+  for (int dy = 0; dy <= rad; ++dy)
+    span[static_cast<size_t>(dy)] = static_cast<int>(
+        std::floor(std::sqrt(std::max(0.0, radius_cells * radius_cells - dy * dy)) + 1e-9));
+  // prefix[r][c] = blocked cells in row r, columns [0, c).
+  const size_t pw = static_cast<size_t>(cols) + 1;
+  std::vector<int32_t> prefix(static_cast<size_t>(rows) * pw, 0);
+  for (int r = 0; r < rows; ++r) {
+    int32_t* p = prefix.data() + static_cast<size_t>(r) * pw;
+    const uint8_t* b = blocked.data.data() + static_cast<size_t>(r) * static_cast<size_t>(cols);
+    for (int c = 0; c < cols; ++c) p[c + 1] = p[c] + (b[c] != 0 ? 1 : 0);
+  }
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      uint8_t v = 0;
+      for (int dy = -rad; dy <= rad && !v; ++dy) {
+        const int rr = r + dy;
+        if (rr < 0 || rr >= rows) continue;
+        const int w = span[static_cast<size_t>(std::abs(dy))];
+        const int c0 = std::max(0, c - w), c1 = std::min(cols, c + w + 1);
+        const int32_t* p = prefix.data() + static_cast<size_t>(rr) * pw;
+        if (p[c1] - p[c0] > 0) v = 1;
+      }
+      out(r, c) = v;
+    }
+}
+
+double octile_distance(const Cell& a, const Cell& b) {
+  const int dr = std::abs(a.row - b.row), dc = std::abs(a.col - b.col);
+  return std::max(dr, dc) + (kSqrt2 - 1.0) * std::min(dr, dc);
+}
+
+std::optional<std::vector<Cell>> AStar::plan(const Grid<uint8_t>& blocked, const Cell& start,
+                                             const Cell& goal) {
+  expanded_ = 0;
+  if (!blocked.inside(start) || !blocked.inside(goal)) return std::nullopt;
+  if (start == goal) {
+    last_cost_ = 0.0;
+    return std::vector<Cell>{start};
+  }
+  if (blocked[goal] != 0) return std::nullopt;
+  const size_t n = blocked.data.size();
+  if (g_.size() != n) {
+    g_.assign(n, 0.0);
+    parent_.assign(n, 0);
+    stamp_.assign(n, 0);
+    closed_.assign(n, 0);
+    epoch_ = 0;
+  }
+  if (++epoch_ == 0) {  // wrapped: clear stamps
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  const int cols = blocked.cols;
+  const uint32_t s = static_cast<uint32_t>(blocked.index(start));
+  const uint32_t t = static_cast<uint32_t>(blocked.index(goal));
+  auto free_at = [&](int r, int c) {
+    if (r < 0 || c < 0 || r >= blocked.rows || c >= cols) return false;
+    const size_t i = static_cast<size_t>(r) * static_cast<size_t>(cols) + static_cast<size_t>(c);
+    return blocked.data[i] == 0 || i == s;
+  };
+  std::vector<double>& gd = g_;
+  heap_.clear();
+  auto h = [&](uint32_t i) {
+    return octile_distance({static_cast<int>(i) / cols, static_cast<int>(i) % cols}, goal);
+  };
+  stamp_[s] = epoch_;
+  closed_[s] = 0;
+  gd[s] = 0.0;
+  parent_[s] = s;
+  heap_.push_back({h(s), s});
+  auto cmp = [](const std::pair<double, uint32_t>& a, const std::pair<double, uint32_t>& b) {
+    return a.first > b.first || (a.first == b.first && a.second > b.second);
+  };
+  bool found = false;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), cmp);
+    const uint32_t cur = heap_.back().second;
+    heap_.pop_back();
+    if (closed_[cur]) continue;
+    closed_[cur] = 1;
+    ++expanded_;
+    if (cur == t) {
+      found = true;
+      break;
+    }
+    const int r = static_cast<int>(cur) / cols, c = static_cast<int>(cur) % cols;
+    for (int k = 0; k < 8; ++k) {
+      const int nr = r + kDr[k], nc = c + kDc[k];
+      if (!free_at(nr, nc)) continue;
+      if (k >= 4 && (!free_at(r + kDr[k], c) || !free_at(r, c + kDc[k]))) continue;
+      const uint32_t ni = static_cast<uint32_t>(nr * cols + nc);
+      const double ng = gd[cur] + (k >= 4 ? kSqrt2 : 1.0);
+      if (stamp_[ni] != epoch_) {
+        stamp_[ni] = epoch_;
+        closed_[ni] = 0;
+      } else if (closed_[ni] || ng >= gd[ni]) {
+        continue;
+      }
+      gd[ni] = ng;
+      parent_[ni] = cur;
+      heap_.push_back({ng + h(ni), ni});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+    }
+  }
+  if (!found) return std::nullopt;
+  last_cost_ = gd[t];
+  std::vector<Cell> path;
+  for (uint32_t i = t;; i = parent_[i]) {
+    path.push_back({static_cast<int>(i) / cols, static_cast<int>(i) % cols});
+    if (i == s) break;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::optional<std::vector<Cell>> astar(const Grid<uint8_t>& blocked, const Cell& start,
+                                       const Cell& goal) {
+  AStar a;
+  return a.plan(blocked, start, goal);
+}
+
+void fast_marching(const Grid<uint8_t>& blocked, const std::vector<Cell>& goals, Grid<float>& out) {
+  FastMarching fm;
+  fm.run(blocked, goals, out);
+}
+
+void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& goals,
+                       Grid<float>& out, const Cell* stop_at) {
+  const int rows = blocked.rows, cols = blocked.cols;
+  out.assign(rows, cols, kUnreachable);
+  const size_t n = blocked.data.size();
+  const float inf = kUnreachable;
+  t_.assign(n, inf);
+  known_.assign(n, 0);
+  heap_.clear();
+  settled_ = 0;
+  using Item = std::pair<float, uint32_t>;
+  auto cmp = [](const Item& a, const Item& b) {
+    return a.first > b.first || (a.first == b.first && a.second > b.second);
+  };
+  for (const Cell& g : goals) {
+    if (!blocked.inside(g)) continue;
+    const uint32_t i = static_cast<uint32_t>(blocked.index(g));
+    if (t_[i] == 0.f) continue;
+    t_[i] = 0.f;
+    heap_.push_back({0.f, i});
+  }
+  std::make_heap(heap_.begin(), heap_.end(), cmp);
+  const int64_t stop = stop_at != nullptr && blocked.inside(*stop_at)
+                           ? static_cast<int64_t>(blocked.index(*stop_at))
+                           : -1;
+  const float* t = t_.data();
+  const uint8_t* known = known_.data();
+  auto kt = [&](uint32_t i) { return known[i] ? t[i] : inf; };
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), cmp);
+    const auto [tv, cur] = heap_.back();
+    heap_.pop_back();
+    if (known_[cur] || tv > t_[cur]) continue;
+    known_[cur] = 1;
+    ++settled_;
+    out.data[cur] = tv;
+    if (static_cast<int64_t>(cur) == stop) break;
+    const int r = static_cast<int>(cur) / cols, c = static_cast<int>(cur) % cols;
+    for (int k = 0; k < 4; ++k) {
+      const int nr = r + kDr[k], nc = c + kDc[k];
+      if (nr < 0 || nc < 0 || nr >= rows || nc >= cols) continue;
+      const uint32_t ni = static_cast<uint32_t>(nr * cols + nc);
+      if (known_[ni] || blocked.data[ni] != 0) continue;
+      const uint32_t ucol = static_cast<uint32_t>(cols);
+      const float a = std::min(nr > 0 ? kt(ni - ucol) : inf, nr + 1 < rows ? kt(ni + ucol) : inf);
+      const float b = std::min(nc > 0 ? kt(ni - 1) : inf, nc + 1 < cols ? kt(ni + 1) : inf);
+      float nt;
+      if (!(std::fabs(a - b) < 1.f))  // also when one side is unknown (inf)
+        nt = std::min(a, b) + 1.f;
+      else
+        nt = 0.5f * (a + b + std::sqrt(2.f - (a - b) * (a - b)));
+      if (nt < t_[ni]) {
+        t_[ni] = nt;
+        heap_.push_back({nt, ni});
+        std::push_heap(heap_.begin(), heap_.end(), cmp);
+      }
+    }
+  }
+}
+
+std::optional<std::vector<Cell>> descend(const Grid<float>& field, const Grid<uint8_t>& blocked,
+                                         const Cell& start) {
+  if (!field.inside(start) || !std::isfinite(field[start])) return std::nullopt;
+  auto is_blocked = [&](int r, int c) {
+    if (r < 0 || c < 0 || r >= blocked.rows || c >= blocked.cols) return true;
+    return blocked(r, c) != 0;
+  };
+  std::vector<Cell> path{start};
+  Cell cur = start;
+  const size_t limit = field.data.size() + 1;
+  while (field[cur] > 0.f) {
+    if (path.size() > limit) return std::nullopt;
+    float best = field[cur];
+    Cell next = cur;
+    for (int k = 0; k < 8; ++k) {
+      const Cell nb{cur.row + kDr[k], cur.col + kDc[k]};
+      if (!field.inside(nb)) continue;
+      if (k >= 4 &&
+          (is_blocked(cur.row + kDr[k], cur.col) || is_blocked(cur.row, cur.col + kDc[k])))
+        continue;
+      const float v = field[nb];
+      if (v < best) {
+        best = v;
+        next = nb;
+      }
+    }
+    if (next == cur) return std::nullopt;
+    path.push_back(next);
+    cur = next;
+  }
+  return path;
+}
+
+bool line_of_sight(const Grid<uint8_t>& blocked, const Cell& a, const Cell& b) {
+  auto bad = [&](int r, int c) {
+    if (r < 0 || c < 0 || r >= blocked.rows || c >= blocked.cols) return true;
+    if (r == a.row && c == a.col) return false;  // the start is always free
+    return blocked(r, c) != 0;
+  };
+  if (bad(a.row, a.col) || bad(b.row, b.col)) return false;
+  const double dx = b.col - a.col, dy = b.row - a.row;
+  const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+  const double inf = std::numeric_limits<double>::infinity();
+  // Parametric t in [0, 1] along the segment from a's centre to b's centre.
+  double tmx = sx != 0 ? 0.5 / std::fabs(dx) : inf, tmy = sy != 0 ? 0.5 / std::fabs(dy) : inf;
+  const double tdx = sx != 0 ? 1.0 / std::fabs(dx) : inf, tdy = sy != 0 ? 1.0 / std::fabs(dy) : inf;
+  int c = a.col, r = a.row;
+  while (c != b.col || r != b.row) {
+    if (std::fabs(tmx - tmy) < 1e-12) {  // through a corner: both side cells count
+      if (bad(r, c + sx) || bad(r + sy, c)) return false;
+      c += sx;
+      r += sy;
+      tmx += tdx;
+      tmy += tdy;
+    } else if (tmx < tmy) {
+      c += sx;
+      tmx += tdx;
+    } else {
+      r += sy;
+      tmy += tdy;
+    }
+    if (bad(r, c)) return false;
+  }
+  return true;
+}
+
+Cell next_waypoint(const std::vector<Cell>& path, const Grid<uint8_t>& blocked, double max_cells) {
+  if (path.empty()) return Cell{};
+  if (path.size() == 1) return path[0];
+  size_t best = 1;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const double d = std::hypot(path[i].row - path[0].row, path[i].col - path[0].col);
+    if (max_cells > 0.0 && d > max_cells) break;
+    if (!line_of_sight(blocked, path[0], path[i])) break;
+    best = i;
+  }
+  return path[best];
+}
+
+std::vector<Cell> simplify_path(const std::vector<Cell>& path, const Grid<uint8_t>& blocked) {
+  std::vector<Cell> out;
+  if (path.empty()) return out;
+  out.push_back(path[0]);
+  size_t anchor = 0;
+  while (anchor + 1 < path.size()) {
+    size_t best = anchor + 1;
+    for (size_t i = anchor + 2; i < path.size(); ++i)
+      if (line_of_sight(blocked, path[anchor], path[i])) best = i;
+    out.push_back(path[best]);
+    anchor = best;
+  }
+  return out;
+}
+
+std::optional<Cell> nearest_free(const Grid<uint8_t>& blocked, const Cell& c, int max_radius) {
+  std::optional<Cell> best;
+  long best_d = -1;
+  for (int dr = -max_radius; dr <= max_radius; ++dr)
+    for (int dc = -max_radius; dc <= max_radius; ++dc) {
+      const long d = static_cast<long>(dr) * dr + static_cast<long>(dc) * dc;
+      if (d > static_cast<long>(max_radius) * max_radius) continue;
+      const Cell x{c.row + dr, c.col + dc};
+      if (!blocked.inside(x) || blocked[x] != 0) continue;
+      if (best_d < 0 || d < best_d) {  // row-major scan: the first of equal distances stays
+        best_d = d;
+        best = x;
+      }
+    }
+  return best;
+}
+
+double heading_error(const MapPose& pose, double x, double z) {
+  const double dx = x - pose.x, dz = z - pose.z;
+  if (dx == 0.0 && dz == 0.0) return 0.0;
+  return wrap_angle(std::atan2(-dx, -dz) - pose.yaw);
+}
+
+Action step_toward(const MapPose& pose, double x, double z, double turn_angle_deg) {
+  const double err = heading_error(pose, x, z);
+  const double half = 0.5 * turn_angle_deg * M_PI / 180.0;
+  if (err > half) return Action::TurnLeft;
+  if (err < -half) return Action::TurnRight;
+  return Action::MoveForward;
+}
+
+}  // namespace beyond
