@@ -140,7 +140,20 @@ Action PrivilegedHandle::best_next_action(int depth) const {
       best_k = k;
     }
   }
-  if (best_k == 0) return Action::Stop;  // cannot get closer than it is
+  if (best_k == 0) {
+    // Stuck (typically wedged in a corner after collisions, where every single forward step is
+    // blocked or leads away): a deeper search, which may first step away and then round the
+    // obstacle. Only here, so it costs nothing on the usual steps (3^kDeep simulated states).
+    constexpr int kDeep = 6;
+    if (depth < kDeep) {
+      double deep_best = current;
+      int deep_len = std::numeric_limits<int>::max();
+      Action deep_first = Action::Stop;
+      search(*this, pose(), kDeep, deep_best, deep_len, 0, Action::Stop, deep_first);
+      if (deep_best < current - 1e-9) return deep_first;
+    }
+    return Action::Stop;  // cannot get closer than it is
+  }
   return best_k <= n_turns / 2 ? Action::TurnLeft : Action::TurnRight;
 }
 
