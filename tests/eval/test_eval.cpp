@@ -603,7 +603,7 @@ TEST(Eval, HabitatPointNavFixtureNeedsItsScenes) {
   // The Gibson PointNav fixture reads as PointNav; its scenes are not shipped: a clear error.
   EvalOptions o = options("gibson", "oracle");
   o.episodes = fs::path(BEYOND_SHARED) / "fixtures" / "habitat" / "pointnav_gibson_v2_val_mini";
-  if (!fs::exists(o.episodes)) GTEST_SKIP() << "no fixture at " << o.episodes;
+  ASSERT_TRUE(fs::exists(o.episodes)) << "no fixture at " << o.episodes;
   try {
     run_eval(o);
     FAIL() << "no error";

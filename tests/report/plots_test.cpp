@@ -29,8 +29,9 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-#define SKIP_WITHOUT_GNUPLOT() \
-  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed"
+// gnuplot is a declared dependency (make deps installs gnuplot-nox): its absence is a failure.
+#define REQUIRE_GNUPLOT() \
+  ASSERT_TRUE(gnuplot_available()) << "gnuplot is not installed (make deps installs gnuplot-nox)"
 
 /// A minimal XML well-formedness check: every element closed in order, one root element,
 /// quoted attributes, comments / CDATA / processing instructions skipped. Returns "" when well
@@ -172,7 +173,7 @@ TEST(XmlCheck, DetectsBrokenDocuments) {
 }
 
 TEST(Plots, BarsWriteValidPngSvgAndPdf) {
-  SKIP_WITHOUT_GNUPLOT();
+  REQUIRE_GNUPLOT();
   const fs::path dir = temp_dir("bars");
   const auto files = plot_bars(sample_bars(), dir / "sub" / "bars");
   expect_valid_outputs(files, dir / "sub" / "bars");
@@ -180,7 +181,7 @@ TEST(Plots, BarsWriteValidPngSvgAndPdf) {
 }
 
 TEST(Plots, WeirdLabelsArePrintedLiterally) {
-  SKIP_WITHOUT_GNUPLOT();
+  REQUIRE_GNUPLOT();
   const fs::path dir = temp_dir("labels");
   BarChart c = sample_bars();
   c.groups[0] = "it's a_b%c \"q\"";
@@ -205,7 +206,7 @@ TEST(Plots, WeirdLabelsArePrintedLiterally) {
 }
 
 TEST(Plots, NonFiniteValuesAreSkipped) {
-  SKIP_WITHOUT_GNUPLOT();
+  REQUIRE_GNUPLOT();
   const fs::path dir = temp_dir("nan");
   BarChart c = sample_bars();
   c.series[1].values[3] = -kInf;
@@ -231,7 +232,7 @@ TEST(Plots, NonFiniteValuesAreSkipped) {
 }
 
 TEST(Plots, LinesAndGridWriteValidFiles) {
-  SKIP_WITHOUT_GNUPLOT();
+  REQUIRE_GNUPLOT();
   const fs::path dir = temp_dir("lines");
   LineChart l;
   l.title = "SPL vs distance_bin";
@@ -258,7 +259,7 @@ TEST(Plots, LinesAndGridWriteValidFiles) {
 }
 
 TEST(Plots, OutputIsDeterministic) {
-  SKIP_WITHOUT_GNUPLOT();
+  REQUIRE_GNUPLOT();
   const fs::path dir = temp_dir("determinism");
   const auto a = plot_bars(sample_bars(), dir / "a");
   const auto b = plot_bars(sample_bars(), dir / "b");

@@ -202,7 +202,7 @@ TEST(ReportCli, FormatsSelectOutputs) {
 }
 
 TEST(ReportCli, PlotsAreWrittenAndEmbedded) {
-  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not available";
+  ASSERT_TRUE(gnuplot_available()) << "gnuplot is not installed (make deps installs gnuplot-nox)";
   const fs::path root = scratch("cli_plots");
   write_golden_runs(root / "runs");
   const CliResult r =
