@@ -445,7 +445,7 @@ void ModularAgent::prepare_planning_grid() {
       if (inflated_.inside(q) && dr * dr + dc * dc <= rad * rad) inflated_[q] = blocked_[q];
     }
   if (inflated_.inside(ml)) inflated_[ml] = 0;
-  fast_marching(inflated_, {ml}, from_agent_);
+  fm_.run(inflated_, {ml}, from_agent_);
 }
 
 ModularAgent::Choice ModularAgent::select_goal() {
@@ -529,7 +529,7 @@ Action ModularAgent::navigate_planner(const Choice& choice) {
     std::vector<Cell> goals;
     goals.reserve(choice.cells.size());
     for (const Cell& c : choice.cells) goals.push_back({c.row - crop_row_, c.col - crop_col_});
-    fast_marching(inflated_, goals, to_goal_);
+    fm_.run(inflated_, goals, to_goal_);
     path = descend(to_goal_, inflated_, ml);
   }
   if (!path || path->size() < 2) return Action::TurnLeft;  // at the goal or no way: look around

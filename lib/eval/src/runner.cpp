@@ -385,6 +385,8 @@ EvalSummary run_eval(const EvalOptions& o) {
     for (const auto& r : records) bytes += r.dump() + "\n";
     write_file_atomic(results_file, bytes);
   }
+  // Kept in memory for the summary only: trajectories (tens of kB per episode) stay on disk.
+  for (auto& r : records) r.erase("trajectory");
   std::ofstream out(results_file, std::ios::app | std::ios::binary);
   if (!out) throw Error("cannot open " + results_file.string() + " for appending");
 
@@ -543,7 +545,8 @@ EvalSummary run_eval(const EvalOptions& o) {
               std::lock_guard<std::mutex> lock(write_mutex);
               out << rec.dump() << "\n";
               out.flush();
-              records.push_back(rec);
+              rec.erase("trajectory");  // written above; the summary does not need it
+              records.push_back(std::move(rec));
               total_steps += m.steps;
               if (m.valid) {
                 ++running.valid;

@@ -248,6 +248,7 @@ class ModularAgent : public Agent, public TimedAgent {
   Grid<uint8_t> blocked_, inflated_, clear_;
   Grid<float> from_agent_, to_goal_;
   AStar astar_;
+  FastMarching fm_;  ///< its buffers are reused step after step
   std::string stop_reason_;
   ModuleTimes times_;
 };
