@@ -330,7 +330,7 @@ Action ExchangeableAgent::plan_step(const Vec2d& goal, bool* no_path) {
           s == CellState::Obstacle || (!config_.unknown_free && s == CellState::Unknown);
     }
   const double radius = config_.inflation / g.resolution;
-  inflate(blocked_, radius, inflated_);
+  inflater_.run(blocked_, radius, inflated_);
   const Cell start{a.row - r0, a.col - c0};
   Cell target{gc.row - r0, gc.col - c0};
   if (inflated_[target]) {
@@ -357,7 +357,7 @@ Action ExchangeableAgent::plan_step(const Vec2d& goal, bool* no_path) {
   if (!path && radius > 1.0) {
     // A narrow passage (or a collision mark in a doorway) closed by the full inflation: plan
     // once more with half of it, keeping the agent's cell free.
-    inflate(blocked_, 0.5 * radius, inflated_);
+    inflater_.run(blocked_, 0.5 * radius, inflated_);
     if (inflated_[target]) {
       const auto free =
           nearest_free(inflated_, target, static_cast<int>(std::ceil(1.0 / g.resolution)));

@@ -357,7 +357,8 @@ void ModularAgent::reset(const EpisodeInfo& info, uint64_t seed) {
   }
   perception_.reset(seed, n, info.sensor);
   localisation_.reset(seed);
-  projector_ = std::make_unique<DepthProjector>(info.sensor);
+  if (!projector_ || projector_->spec() != info.sensor)
+    projector_ = std::make_unique<DepthProjector>(info.sensor);
   pose_ = last_pose_ = MapPose{};
   last_action_ = Action::Stop;
   has_last_ = false;
@@ -431,9 +432,9 @@ void ModularAgent::prepare_planning_grid() {
     for (int c = 0; c < cols; ++c)
       blocked_(r, c) =
           cells[g.index({r + r0, c + c0})] == static_cast<uint8_t>(CellState::Obstacle);
-  inflate(blocked_, config_.inflation / g.resolution, inflated_);
+  inflater_.run(blocked_, config_.inflation / g.resolution, inflated_);
   if (config_.goal_clearance > config_.inflation)
-    inflate(blocked_, config_.goal_clearance / g.resolution, clear_);
+    inflater_.run(blocked_, config_.goal_clearance / g.resolution, clear_);
   else
     clear_ = inflated_;
   // Let the agent leave an inflated zone it stands in: near it, only real obstacles block.
@@ -457,7 +458,8 @@ ModularAgent::Choice ModularAgent::select_goal() {
   if (!target_cells_.empty()) {
     // Approach cells: free, reachable cells within approach_distance of a target cell.
     const int rad = static_cast<int>(std::floor(config_.approach_distance / g.resolution));
-    Grid<uint8_t> mark(inflated_.rows, inflated_.cols, 0);
+    Grid<uint8_t>& mark = approach_mark_;
+    mark.assign(inflated_.rows, inflated_.cols, 0);
     for (const Cell& t : target_cells_) {
       const Cell tl = local(t);
       for (int dr = -rad; dr <= rad; ++dr)

@@ -13,6 +13,11 @@ constexpr int kDc[8] = {0, 0, -1, 1, -1, 1, -1, 1};
 }  // namespace
 
 void inflate(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out) {
+  Inflater inflater;
+  inflater.run(blocked, radius_cells, out);
+}
+
+void Inflater::run(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out) {
   const int rows = blocked.rows, cols = blocked.cols;
   out.rows = rows;
   out.cols = cols;
@@ -22,13 +27,15 @@ void inflate(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& o
     return;
   }
   const int rad = static_cast<int>(std::floor(radius_cells + 1e-9));
-  std::vector<int> span(static_cast<size_t>(rad) + 1);
+  std::vector<int>& span = span_;
+  span.assign(static_cast<size_t>(rad) + 1, 0);
   for (int dy = 0; dy <= rad; ++dy)
     span[static_cast<size_t>(dy)] = static_cast<int>(
         std::floor(std::sqrt(std::max(0.0, radius_cells * radius_cells - dy * dy)) + 1e-9));
   // prefix[r][c] = blocked cells in row r, columns [0, c).
   const size_t pw = static_cast<size_t>(cols) + 1;
-  std::vector<int32_t> prefix(static_cast<size_t>(rows) * pw, 0);
+  std::vector<int32_t>& prefix = prefix_;
+  prefix.assign(static_cast<size_t>(rows) * pw, 0);
   for (int r = 0; r < rows; ++r) {
     int32_t* p = prefix.data() + static_cast<size_t>(r) * pw;
     const uint8_t* b = blocked.data.data() + static_cast<size_t>(r) * static_cast<size_t>(cols);

@@ -141,6 +141,7 @@ class ExchangeableAgent : public Agent {
   int crop_row_ = 0, crop_col_ = 0;
   Grid<uint8_t> blocked_, inflated_;
   AStar astar_;
+  Inflater inflater_;  ///< inflation buffers reused step after step
 };
 
 /// An ExchangeableAgent for `preset` (agent "exchangeable"); InputError for bad params.

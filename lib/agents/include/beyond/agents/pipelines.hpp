@@ -248,7 +248,9 @@ class ModularAgent : public Agent, public TimedAgent {
   Grid<uint8_t> blocked_, inflated_, clear_;
   Grid<float> from_agent_, to_goal_;
   AStar astar_;
-  FastMarching fm_;  ///< its buffers are reused step after step
+  FastMarching fm_;              ///< its buffers are reused step after step
+  Inflater inflater_;            ///< likewise
+  Grid<uint8_t> approach_mark_;  ///< approach cells of the current step (reused)
   std::string stop_reason_;
   ModuleTimes times_;
 };

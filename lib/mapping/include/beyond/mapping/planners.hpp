@@ -41,6 +41,17 @@ constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 /// width) (separable per-row spans).
 void inflate(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out);
 
+/// inflate() with its buffers (the per-row prefix counts and the disc spans) kept between calls,
+/// so an agent that inflates its map every step allocates nothing once sized. Same output.
+class Inflater {
+ public:
+  void run(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out);
+
+ private:
+  std::vector<int> span_;
+  std::vector<int32_t> prefix_;
+};
+
 /// Octile distance (cells) between two cells: the 8-connected shortest path on an empty grid.
 double octile_distance(const Cell& a, const Cell& b);
 
