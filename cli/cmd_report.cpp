@@ -44,7 +44,7 @@ int run(const Options& a) {
   if (r.has_thresholds) {
     std::cout << (r.thresholds_failed == 0 ? "thresholds: PASS (" : "thresholds: FAIL (")
               << r.thresholds_failed << " of " << r.thresholds_checked << " checks failed)\n";
-    if (r.thresholds_failed > 0) return kExitFailed;
+    if (r.thresholds_failed > 0) return kExitVerdictFailed;
   }
   return kExitOk;
 }

@@ -72,10 +72,10 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     } catch (const Error& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
-      return kExitFailed;
+      return kExitRuntime;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "internal error: %s\n", e.what());
-      return kExitInternal;
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return kExitRuntime;
     }
   }
   return kExitBadInput;

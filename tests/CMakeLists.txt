@@ -1,23 +1,24 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# One test executable per module folder: tests/<module>/*.cpp -> test_<module>.
+# One test executable per module folder: tests/<module>/*.cpp -> test_<module>, linked against
+# that module only (its own dependencies come with it), so a test that reaches past the layering
+# does not link. The fixtures a suite builds with another module are listed in BEYOND_TEST_FIXTURE_DEPS.
 set(BEYOND_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
-get_filename_component(BEYOND_SHARED ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+set(BEYOND_TEST_FIXTURE_DEPS_eval episodes)    # episode sets generated for the runs under test
+set(BEYOND_TEST_FIXTURE_DEPS_cli core)         # the binary is what cli tests run
 foreach(module core scene nav render task episodes mapping agents learn eval report cli)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(srcs)
     add_executable(test_${module} ${srcs})
     target_compile_options(test_${module} PRIVATE ${BEYOND_WARNINGS})
     target_compile_definitions(test_${module} PRIVATE
-      BEYOND_FIXTURES="${BEYOND_FIXTURES}" BEYOND_SHARED="${BEYOND_SHARED}" BEYOND_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      BEYOND_FIXTURES="${BEYOND_FIXTURES}" BEYOND_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       BEYOND_BIN="$<TARGET_FILE:beyond>")
     if(TARGET beyond_${module})
       target_link_libraries(test_${module} PRIVATE beyond::${module})
     endif()
-    foreach(dep core scene nav render task episodes mapping agents eval report)
-      if(TARGET beyond_${dep})
-        target_link_libraries(test_${module} PRIVATE beyond::${dep})
-      endif()
+    foreach(dep ${BEYOND_TEST_FIXTURE_DEPS_${module}})
+      target_link_libraries(test_${module} PRIVATE beyond::${dep})
     endforeach()
     target_link_libraries(test_${module} PRIVATE GTest::gtest GTest::gtest_main)
     add_dependencies(test_${module} beyond)

@@ -200,7 +200,7 @@ TEST(GenPointNav, FilesLookLikeHabitatsGibsonPointNavSet) {
   write_episode_sets(sets, spec, out);
   // Same layout as the fixture: <set>/<set>.json.gz with "episodes": [] + content/<scene>.json.gz.
   const fs::path fixture_dir =
-      fs::path(BEYOND_SHARED) / "fixtures" / "habitat" / "pointnav_gibson_v2_val_mini";
+      fs::path(BEYOND_FIXTURES) / "habitat" / "pointnav_gibson_v2_val_mini";
   ASSERT_TRUE(fs::exists(fixture_dir / "content" / "Pablo.json.gz")) << fixture_dir;
   const ordered_json ref_split = read_ordered_json(fixture_dir / "val_mini.json.gz");
   const ordered_json ref = read_ordered_json(fixture_dir / "content" / "Pablo.json.gz");

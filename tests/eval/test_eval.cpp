@@ -602,7 +602,7 @@ TEST(EvalCli, KillNineThenResumeGivesTheUninterruptedResults) {
 TEST(Eval, HabitatPointNavFixtureNeedsItsScenes) {
   // The Gibson PointNav fixture reads as PointNav; its scenes are not shipped: a clear error.
   EvalOptions o = options("gibson", "oracle");
-  o.episodes = fs::path(BEYOND_SHARED) / "fixtures" / "habitat" / "pointnav_gibson_v2_val_mini";
+  o.episodes = fs::path(BEYOND_FIXTURES) / "habitat" / "pointnav_gibson_v2_val_mini";
   ASSERT_TRUE(fs::exists(o.episodes)) << "no fixture at " << o.episodes;
   try {
     run_eval(o);

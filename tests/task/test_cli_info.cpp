@@ -12,7 +12,7 @@ using namespace beyond;
 
 namespace {
 
-const fs::path kHabitat = fs::path(BEYOND_SHARED) / "fixtures" / "habitat";
+const fs::path kHabitat = fs::path(BEYOND_FIXTURES) / "habitat";
 
 struct Result {
   int code = -1;

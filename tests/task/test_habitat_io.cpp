@@ -16,7 +16,7 @@ using namespace beyond;
 
 namespace {
 
-const fs::path kHabitat = fs::path(BEYOND_SHARED) / "fixtures" / "habitat";
+const fs::path kHabitat = fs::path(BEYOND_FIXTURES) / "habitat";
 const fs::path kMp3dDir = kHabitat / "objectnav_mp3d_2020_val_mini";
 const fs::path kMp3d = kMp3dDir / "val_mini.json.gz";
 const fs::path kGibsonDir = kHabitat / "pointnav_gibson_v2_val_mini";

@@ -30,12 +30,12 @@ class UsageError : public Error {
   using Error::Error;
 };
 
-/// Process exit codes used by the CLI.
+/// Process exit codes of the CLI (documented in the README and `beyond --help`).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailed = 1,     ///< the command ran but its verdict is "fail" (e.g. a threshold)
-  kExitBadInput = 2,   ///< bad input file or usage
-  kExitInternal = 70,  ///< a bug: unexpected exception
+  kExitVerdictFailed = 1,  ///< the command ran but its verdict is "fail" (a threshold check)
+  kExitBadInput = 2,       ///< bad input file or usage (InputError, UsageError, parse errors)
+  kExitRuntime = 3,        ///< a runtime failure (I/O, a library error, an unexpected exception)
 };
 
 }  // namespace beyond
