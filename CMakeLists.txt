@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.24)
 project(beyond VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -29,17 +29,26 @@ find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
-# beyond_module(<name> DEPS <targets...>): a static library from lib/<name>/src/*.cpp
-# with public headers under lib/<name>/include/beyond/<name>/.
+# beyond_module(<name> DEPS <targets...> [WHOLE_ARCHIVE]): a static library from
+# lib/<name>/src/*.cpp with public headers under lib/<name>/include/beyond/<name>/.
+# WHOLE_ARCHIVE: whoever links beyond::<name> gets every object file of it, so modules that
+# register themselves from static initialisers (lib/agents/registry.hpp) are never dropped.
 function(beyond_module name)
-  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(M "WHOLE_ARCHIVE" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
   if(NOT srcs)
     message(STATUS "module ${name}: no sources yet, skipped")
     return()
   endif()
   add_library(beyond_${name} STATIC ${srcs})
-  add_library(beyond::${name} ALIAS beyond_${name})
+  if(M_WHOLE_ARCHIVE)
+    add_library(beyond_${name}_whole INTERFACE)
+    target_link_libraries(beyond_${name}_whole INTERFACE
+                          "$<LINK_LIBRARY:WHOLE_ARCHIVE,beyond_${name}>")
+    add_library(beyond::${name} ALIAS beyond_${name}_whole)
+  else()
+    add_library(beyond::${name} ALIAS beyond_${name})
+  endif()
   target_include_directories(beyond_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_options(beyond_${name} PRIVATE ${BEYOND_WARNINGS})
   target_link_libraries(beyond_${name} PUBLIC ${M_DEPS})

@@ -6,7 +6,7 @@
 // Usage: bench_pipelines [EPISODES_DIR [SCENES_DIR [MAX_EPISODES]]]
 //   defaults: <source>/episodes/demo/set0, <source>/datasets, 24 (generate them with `make demo`)
 // Set BENCH_VERBOSE=1 to print each episode's outcome and the agent's stop reason.
-#include <beyond/agents/pipelines.hpp>
+#include <beyond/agents/modular_agent.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/table.hpp>
 #include <beyond/nav/agent.hpp>
@@ -75,7 +75,9 @@ int main(int argc, char** argv) {
               "perception", "localisation", "mapping", "planning", "success"};
   t.align = "lrrrrrrrrr";
   for (const std::string name : {"frontier", "beyond-oracle"}) {
-    auto agent = make_modular_agent(resolve_pipeline(name));
+    std::unique_ptr<Agent> made = make_agent(resolve_pipeline(name));
+    auto* agent = dynamic_cast<ModularAgent*>(made.get());
+    if (agent == nullptr) continue;
     double render_s = 0, act_s = 0, success = 0;
     long steps = 0;
     std::map<std::string, int> reasons;
@@ -115,11 +117,12 @@ int main(int argc, char** argv) {
       }
       const EpisodeMeasures m = task.measures();
       success += m.success;
-      reasons[agent->stop_reason().empty() ? "(max steps)" : agent->stop_reason()]++;
+      const std::string reason = to_string(agent->stop_reason());
+      reasons[reason.empty() ? "(max steps)" : reason]++;
       if (verbose)
         std::printf("%s %s %-12s success %.0f dtg %.2f steps %d reason %s\n", name.c_str(),
                     ep->episode_id.c_str(), ep->object_category.c_str(), m.success,
-                    m.distance_to_goal, m.steps, agent->stop_reason().c_str());
+                    m.distance_to_goal, m.steps, reason.c_str());
     }
     const ModuleTimes& mt = agent->module_times();
     const double total = render_s + act_s;

@@ -1,8 +1,9 @@
-// beyond navmesh: builds (or loads from the cache) a scene's navmesh for an agent and prints its
+// beyond navmesh: builds (or loads from the cache) a scene's navmesh for a body and prints its
 // area, polygon count, islands and build time; optionally exports the walkable surface as OBJ.
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
+#include <beyond/core/log.hpp>
 #include <beyond/core/table.hpp>
 #include <beyond/nav/agent.hpp>
 #include <beyond/nav/navmesh.hpp>
@@ -16,16 +17,26 @@ namespace {
 
 struct Options {
   std::string scene;
-  std::string agent = "habitat-mp3d-2020";
+  std::string body = "habitat-mp3d-2020";
+  std::string agent;  ///< deprecated name of --body
+  bool body_given = false, agent_given = false;
   std::string export_obj;
   std::string cache;
   bool json_out = false;
   int top = 5;
 };
 
+/// The body preset: --body, or the deprecated --agent (with a warning).
+std::string body_preset(const Options& o) {
+  if (!o.agent_given) return o.body;
+  if (o.body_given) throw beyond::UsageError("--agent is the old name of --body: give only --body");
+  beyond::log_warn("--agent is deprecated; use --body");
+  return o.agent;
+}
+
 int run(const Options& o) {
   using namespace beyond;
-  const AgentSpec agent = agent_preset(o.agent);
+  const AgentSpec agent = agent_preset(body_preset(o));
   if (o.top < 0) throw UsageError("--top must be >= 0");
   const Scene scene = load_scene(o.scene);
   const NavMeshSettings settings = agent.navmesh_settings();
@@ -90,17 +101,22 @@ int run(const Options& o) {
 }  // namespace
 
 BEYOND_COMMAND(
-    navmesh, "navmesh", "Build a scene's navmesh for an agent; print area, polygons, islands",
+    navmesh, "navmesh", "Build a scene's navmesh for a body; print area, polygons, islands",
     [](CLI::App& sub) {
       auto o = std::make_shared<Options>();
       sub.add_option("--scene,scene", o->scene, "Scene file or Replica-layout folder")->required();
-      sub.add_option("--agent", o->agent,
-                     "Agent preset: default, habitat-mp3d-2020, locobot, vribot")
-          ->capture_default_str();
+      CLI::Option* body = sub.add_option("--body", o->body,
+                                         "Body preset: default, habitat-mp3d-2020, locobot, vribot")
+                              ->capture_default_str();
+      CLI::Option* agent = sub.add_option("--agent", o->agent, "Deprecated: use --body");
       sub.add_option("--export", o->export_obj, "Write the walkable surface as OBJ to this path");
       sub.add_option("--cache", o->cache,
                      "Cache folder: load the navmesh from it, or build and store it");
       sub.add_option("--top", o->top, "Islands to list, largest first")->capture_default_str();
       sub.add_flag("--json", o->json_out, "Print JSON instead of text");
-      return [o] { return run(*o); };
+      return [=] {
+        o->body_given = body->count() > 0;
+        o->agent_given = agent->count() > 0;
+        return run(*o);
+      };
     });

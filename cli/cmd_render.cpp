@@ -4,6 +4,7 @@
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
+#include <beyond/core/log.hpp>
 #include <beyond/render/camera.hpp>
 #include <beyond/render/image_io.hpp>
 #include <beyond/render/ray_scene.hpp>
@@ -18,16 +19,21 @@
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+const char* const kDefaultSensor = "habitat-mp3d-2020";
+
 struct Options {
   std::string scene;
-  std::string agent = "habitat-mp3d-2020";
+  std::string sensor = kDefaultSensor;  ///< sensor preset
+  std::string image = "depth";          ///< depth, semantic or rgb
+  std::string agent;                    ///< deprecated name of --sensor
+  bool sensor_given = false, image_given = false, agent_given = false;
   std::string pose;
-  std::string sensor = "depth";
   std::string out;
   int width = 0;
   int height = 0;
@@ -72,9 +78,37 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+bool is_image_kind(const std::string& s) {
+  return s == "depth" || s == "semantic" || s == "rgb";
+}
+
+/// The sensor preset and the image kind from --sensor and --image, or from their deprecated
+/// forms (with a warning): --agent PRESET, and --sensor depth|semantic|rgb for the image kind.
+std::pair<std::string, std::string> preset_and_image(const Options& o) {
+  using beyond::UsageError;
+  std::string preset = o.sensor, image = o.image;
+  bool preset_given = o.sensor_given;
+  if (o.sensor_given && is_image_kind(o.sensor)) {
+    if (o.image_given)
+      throw UsageError("--sensor " + o.sensor + " is the old form of --image: give only --image");
+    beyond::log_warn("--sensor " + o.sensor + " is deprecated (--sensor is the sensor preset); " +
+                     "use --image " + o.sensor);
+    image = o.sensor;
+    preset = kDefaultSensor;
+    preset_given = false;
+  }
+  if (o.agent_given) {
+    if (preset_given) throw UsageError("--agent is the old name of --sensor: give only --sensor");
+    beyond::log_warn("--agent is deprecated; use --sensor");
+    preset = o.agent;
+  }
+  return {preset, image};
+}
+
 int run(const Options& o) {
   using namespace beyond;
-  SensorSpec spec = sensor_preset(o.agent);
+  const auto [preset, image] = preset_and_image(o);
+  SensorSpec spec = sensor_preset(preset);
   if (o.width != 0) spec.width = o.width;
   if (o.height != 0) spec.height = o.height;
   if (o.normalize_depth && o.metric_depth)
@@ -96,9 +130,9 @@ int run(const Options& o) {
   const RayScene rays(scene);
   const SceneAppearance look(scene);
   const Camera camera(spec);
-  const SensorMask mask = o.sensor == "depth"      ? kSensorDepth
-                          : o.sensor == "semantic" ? kSensorSemantic
-                                                   : kSensorRgb;
+  const SensorMask mask = image == "depth"      ? kSensorDepth
+                          : image == "semantic" ? kSensorSemantic
+                                                : kSensorRgb;
   Frame frame;
   render(rays, look, camera, pose, mask | kSensorProximity, frame);
   const int w = frame.width, h = frame.height;
@@ -121,7 +155,7 @@ int run(const Options& o) {
   }
 
   std::cout << "scene      " << scene.id << "\n"
-            << "sensor     " << o.sensor << " " << w << "x" << h << " (preset " << spec.name
+            << "sensor     " << image << " " << w << "x" << h << " (preset " << spec.name
             << ", HFOV " << spec.hfov_deg << " deg, camera at " << spec.sensor_height << " m)\n";
   if (mask == kSensorDepth) {
     const auto mm = std::minmax_element(frame.depth.begin(), frame.depth.end());
@@ -144,15 +178,17 @@ BEYOND_COMMAND(
     [](CLI::App& sub) {
       auto o = std::make_shared<Options>();
       sub.add_option("--scene,scene", o->scene, "Scene file or Replica-layout folder")->required();
-      sub.add_option("--agent", o->agent, "Sensor preset: fast, habitat-mp3d-2020, vribot")
-          ->capture_default_str();
+      CLI::Option* sensor =
+          sub.add_option("--sensor", o->sensor, "Sensor preset: fast, habitat-mp3d-2020, vribot")
+              ->capture_default_str();
+      CLI::Option* image = sub.add_option("--image", o->image, "depth, semantic or rgb")
+                               ->check(CLI::IsMember({"depth", "semantic", "rgb"}))
+                               ->capture_default_str();
+      CLI::Option* agent = sub.add_option("--agent", o->agent, "Deprecated: use --sensor");
       sub.add_option("--pose", o->pose,
                      "x,y,z,yaw[,tilt]: the agent's base on the floor (m); yaw about +Y "
                      "in degrees (0 looks along -Z); tilt in degrees, positive up")
           ->required();
-      sub.add_option("--sensor", o->sensor, "depth, semantic or rgb")
-          ->check(CLI::IsMember({"depth", "semantic", "rgb"}))
-          ->capture_default_str();
       sub.add_option("--out", o->out,
                      "Output file: .png (for viewing) or .npy (depth float32, semantic "
                      "int32 object ids, rgb uint8 HxWx3)")
@@ -162,5 +198,10 @@ BEYOND_COMMAND(
       sub.add_flag("--normalize-depth", o->normalize_depth, "Depth in [0, 1]");
       sub.add_flag("--metric-depth", o->metric_depth, "Depth in metres");
       sub.add_flag("--shade", o->shade, "RGB: head-light shading");
-      return [o] { return run(*o); };
+      return [=] {
+        o->sensor_given = sensor->count() > 0;
+        o->image_given = image->count() > 0;
+        o->agent_given = agent->count() > 0;
+        return run(*o);
+      };
     });

@@ -80,5 +80,9 @@ BEYOND_COMMAND(report, "report", "Tables, plots and threshold checks from beyond
                  sub.add_option("--cache", o->cache, "Navmesh cache folder (episode maps)")
                      ->capture_default_str();
                  sub.add_option("--title", o->title, "Report title")->capture_default_str();
+                 sub.footer(
+                     "Exit codes: 0 ok (thresholds pass); 1 a threshold is violated; 2 bad "
+                     "input or usage, or a threshold that matches no data; 3 a runtime "
+                     "failure.");
                  return [o] { return run(*o); };
                });

@@ -3,6 +3,7 @@
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
+#include <beyond/core/log.hpp>
 #include <beyond/core/table.hpp>
 #include <beyond/nav/agent.hpp>
 #include <beyond/nav/complexity.hpp>
@@ -18,10 +19,20 @@ struct Options {
   std::string categories;
   bool json_out = false;
   std::string out;
-  std::string agent = "habitat-mp3d-2020";
+  std::string body = "habitat-mp3d-2020";
+  std::string agent;  ///< deprecated name of --body
+  bool body_given = false, agent_given = false;
   std::string cache = ".cache/navmesh";
   bool no_nav = false;
 };
+
+/// The body preset: --body, or the deprecated --agent (with a warning).
+std::string body_preset(const Options& o) {
+  if (!o.agent_given) return o.body;
+  if (o.body_given) throw beyond::UsageError("--agent is the old name of --body: give only --body");
+  beyond::log_warn("--agent is deprecated; use --body");
+  return o.agent;
+}
 
 int run(const Options& o) {
   using namespace beyond;
@@ -29,7 +40,8 @@ int run(const Options& o) {
                                                   : CategoryTable::from_json_file(o.categories);
   std::vector<SceneStats> all;
   std::vector<ComplexityResult> nav;
-  const AgentSpec agent = agent_preset(o.agent);
+  const std::string body = body_preset(o);
+  const AgentSpec agent = agent_preset(body);
   for (const auto& path : list_scenes(o.scenes)) {
     const Scene scene = load_scene(path);
     all.push_back(compute_stats(scene, cats));
@@ -48,7 +60,7 @@ int run(const Options& o) {
         j["navigation_complexity"] = {{"max_ratio", nav[i].max_ratio},
                                       {"mean_ratio", nav[i].mean_ratio},
                                       {"pairs", nav[i].pairs},
-                                      {"agent", o.agent}};
+                                      {"agent", body}};
       arr.push_back(j);
     }
     text = json({{"scenes", arr}}).dump(2) + "\n";
@@ -90,11 +102,16 @@ BEYOND_COMMAND(
       sub.add_option("--categories", o->categories,
                      "Category table JSON (default: the thesis' 8 goal classes)");
       sub.add_flag("--json", o->json_out, "Print JSON instead of Markdown");
-      sub.add_option("--agent", o->agent,
-                     "Agent preset for the navmesh behind navigation complexity")
-          ->capture_default_str();
+      CLI::Option* body = sub.add_option("--body", o->body,
+                                         "Body preset for the navmesh behind navigation complexity")
+                              ->capture_default_str();
+      CLI::Option* agent = sub.add_option("--agent", o->agent, "Deprecated: use --body");
       sub.add_option("--cache", o->cache, "Navmesh cache folder")->capture_default_str();
       sub.add_flag("--no-nav", o->no_nav, "Skip the navmesh and the navigation complexity");
       sub.add_option("--out", o->out, "Write to this file instead of stdout");
-      return [o] { return run(*o); };
+      return [=] {
+        o->body_given = body->count() > 0;
+        o->agent_given = agent->count() > 0;
+        return run(*o);
+      };
     });

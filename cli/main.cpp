@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   using namespace beyond;
   CLI::App app{"beyond — batch evaluation of object-goal navigation (ObjectNav) pipelines"};
   app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 ok; 1 a threshold verdict failed (report --thresholds); 2 bad input or "
+      "usage (one line naming the file and the field); 3 a runtime failure.");
   app.set_version_flag("--version", std::string("beyond ") + BEYOND_VERSION);
   bool quiet = false, verbose = false;
   app.add_flag("-q,--quiet", quiet, "Print errors only");

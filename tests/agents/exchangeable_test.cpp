@@ -1,6 +1,8 @@
-// The `exchangeable` pipeline: recovery order and abort, STOP within the success distance, a
-// goal reached in a hand-built box scene (rendered depth, real navmesh), parameter validation.
-#include <beyond/agents/exchangeable.hpp>
+// The `exchangeable` preset (the modular agent with the point-goal selector, the point planner
+// and the thesis' recovery): recovery order and abort, STOP within the success distance, a goal
+// reached in a hand-built box scene (rendered depth, real navmesh), parameter validation.
+#include <beyond/agents/modular_agent.hpp>
+#include <beyond/agents/modules.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/nav/agent.hpp>
 #include <beyond/nav/navmesh.hpp>
@@ -22,11 +24,7 @@ namespace {
 constexpr double kTurn = 0.5235987755982988;  // 30 degrees
 
 PipelinePreset preset(const json& params) {
-  PipelinePreset p;
-  p.agent = "exchangeable";
-  p.params = params;
-  p.source = "test.json";
-  return p;
+  return pipeline_from_json({{"agent", "exchangeable"}, {"params", params}}, "test.json");
 }
 
 std::string field_of(const json& params) {
@@ -36,6 +34,15 @@ std::string field_of(const json& params) {
     return e.field();
   }
   return "<no InputError>";
+}
+
+/// The exchangeable pipeline as the modular agent it is.
+std::unique_ptr<ModularAgent> exchangeable(const json& params = json::object()) {
+  std::unique_ptr<Agent> a = make_agent(preset(params));
+  auto* m = dynamic_cast<ModularAgent*>(a.get());
+  if (m == nullptr) return nullptr;
+  a.release();
+  return std::unique_ptr<ModularAgent>(m);
 }
 
 EpisodeInfo pointnav_info() {
@@ -63,7 +70,7 @@ double dist(const EpisodicPose& p, const Vec3d& g) {
 }
 
 /// The agent's action on `frame` at step `step`, GPS+compass `pose`, point goal `goal`.
-Action act_at(ExchangeableAgent& agent, const Frame& frame, int step, const EpisodicPose& pose,
+Action act_at(ModularAgent& agent, const Frame& frame, int step, const EpisodicPose& pose,
               const Vec3d& goal) {
   Observation obs;
   obs.frame = &frame;
@@ -74,7 +81,7 @@ Action act_at(ExchangeableAgent& agent, const Frame& frame, int step, const Epis
 }
 
 /// Runs the agent with ideal motion until STOP or `max_steps`; returns the actions.
-std::vector<Action> run_ideal(ExchangeableAgent& agent, EpisodicPose& pose, const Vec3d& goal,
+std::vector<Action> run_ideal(ModularAgent& agent, EpisodicPose& pose, const Vec3d& goal,
                               const Frame& frame, int max_steps) {
   std::vector<Action> actions;
   for (int t = 0; t < max_steps; ++t) {
@@ -102,7 +109,9 @@ TEST(Exchangeable, RecoverySequenceIsTheThesisOrder) {
 }
 
 TEST(Exchangeable, WalledInItRunsEveryRecoveryInOrderThenAborts) {
-  ExchangeableAgent agent;
+  auto made = exchangeable();
+  ASSERT_TRUE(made);
+  ModularAgent& agent = *made;
   const EpisodeInfo info = pointnav_info();
   agent.reset(info, 1);
   const GridGeometry& g = agent.occupancy_map().geometry();
@@ -112,18 +121,18 @@ TEST(Exchangeable, WalledInItRunsEveryRecoveryInOrderThenAborts) {
     for (int c = 0; c < g.size; ++c) {
       const Vec2d xz = g.center_of({r, c});
       const double d = xz.norm();
-      if (d >= 1.4 && d <= 1.7) agent.set_map_cell({r, c}, CellState::Obstacle);
+      if (d >= 1.4 && d <= 1.7) agent.map().occupancy().set({r, c}, CellState::Obstacle);
     }
   const Cell near = g.cell_of(0.8, 0.0), far = g.cell_of(0.0, 4.0);
-  agent.set_map_cell(near, CellState::Obstacle);
-  agent.set_map_cell(far, CellState::Obstacle);
+  agent.map().occupancy().set(near, CellState::Obstacle);
+  agent.map().occupancy().set(far, CellState::Obstacle);
   const Frame frame = test::far_frame(info.sensor);
   EpisodicPose pose;
   const Vec3d goal(0.0, 0.0, -5.0);  // 5 m ahead, outside the ring
   const std::vector<Action> actions = run_ideal(agent, pose, goal, frame, 100);
   ASSERT_FALSE(actions.empty());
   EXPECT_EQ(actions.back(), Action::Stop);
-  EXPECT_EQ(agent.stop_reason(), "abort");
+  EXPECT_EQ(agent.stop_reason(), StopReason::kAbort);
   const std::vector<std::string> expected = {"clear-far", "rotate", "clear-surroundings", "rotate",
                                              "abort"};
   EXPECT_EQ(agent.recoveries(), expected);
@@ -142,7 +151,9 @@ TEST(Exchangeable, WalledInItRunsEveryRecoveryInOrderThenAborts) {
 TEST(Exchangeable, RecoveryRestartsAfterProgress) {
   // A wall across the way, then open floor: collisions trigger a recovery; once the agent has
   // moved on, the next recovery starts from the first behaviour again.
-  ExchangeableAgent agent;
+  auto made = exchangeable();
+  ASSERT_TRUE(made);
+  ModularAgent& agent = *made;
   const EpisodeInfo info = pointnav_info();
   agent.reset(info, 1);
   const Frame frame = test::far_frame(info.sensor);
@@ -166,12 +177,12 @@ TEST(Exchangeable, RecoveryRestartsAfterProgress) {
   int t = 40;
   for (; t < 200 && std::hypot(pose.x - anchor.x, pose.z - anchor.z) < 1.2; ++t) {
     const Action a = act_at(agent, frame, t, pose, goal);
-    ASSERT_NE(a, Action::Stop) << agent.stop_reason();
+    ASSERT_NE(a, Action::Stop) << to_string(agent.stop_reason());
     apply(pose, a);
   }
   for (int k = 0; k < 40 && agent.recoveries().size() < 2; ++k, ++t) {
     const Action a = act_at(agent, frame, t, pose, goal);
-    ASSERT_NE(a, Action::Stop) << agent.stop_reason();
+    ASSERT_NE(a, Action::Stop) << to_string(agent.stop_reason());
     if (a != Action::MoveForward) apply(pose, a);
   }
   // The sequence started over: clear-far again, not the second behaviour (rotate).
@@ -180,19 +191,29 @@ TEST(Exchangeable, RecoveryRestartsAfterProgress) {
 }
 
 TEST(Exchangeable, StopsWithinTheSuccessDistance) {
-  ExchangeableAgent agent;
+  auto made = exchangeable();
+  ASSERT_TRUE(made);
+  ModularAgent& agent = *made;
   const EpisodeInfo info = pointnav_info();
   const Frame frame = test::far_frame(info.sensor);
-  EXPECT_NEAR(ExchangeableAgent().stop_distance(), 0.15, 1e-12);
+  // The STOP distance is the success distance minus min(0.05, a quarter of it): 0.15 m for
+  // PointNav's 0.2 m.
+  auto first_action = [&](const EpisodeInfo& i, const Vec3d& goal) {
+    agent.reset(i, 1);
+    EpisodicPose pose;
+    return act_at(agent, frame, 0, pose, goal);
+  };
+  EXPECT_EQ(first_action(info, Vec3d(0.0, 0.0, -0.149)), Action::Stop);
+  EXPECT_EQ(agent.stop_reason(), StopReason::kArrived);
+  EXPECT_NE(first_action(info, Vec3d(0.0, 0.0, -0.151)), Action::Stop);
   // Already there: STOP at once.
   agent.reset(info, 1);
-  EXPECT_NEAR(agent.stop_distance(), 0.15, 1e-12);
   {
     EpisodicPose pose;
     const auto a = run_ideal(agent, pose, Vec3d(0.05, 0.0, -0.1), frame, 5);
     ASSERT_EQ(a.size(), 1u);
     EXPECT_EQ(a[0], Action::Stop);
-    EXPECT_EQ(agent.stop_reason(), "arrived");
+    EXPECT_EQ(agent.stop_reason(), StopReason::kArrived);
   }
   // Goals around the agent at 0.3-2 m, every direction: it stops within the success distance,
   // quickly, and never STOPs outside it.
@@ -210,8 +231,13 @@ TEST(Exchangeable, StopsWithinTheSuccessDistance) {
   // A tighter success distance (ObjectNav's 0.1) is honoured too.
   EpisodeInfo tight = info;
   tight.success_distance = 0.1;
+  EXPECT_EQ(first_action(tight, Vec3d(0.0, 0.0, -0.074)), Action::Stop);
+  EXPECT_EQ(agent.stop_reason(), StopReason::kArrived);  // 0.075 m: the STOP rule
+  // Just outside it no move gets closer (a step overshoots), but it is within the success
+  // distance: the local approach STOPs there ("closest").
+  EXPECT_EQ(first_action(tight, Vec3d(0.0, 0.0, -0.076)), Action::Stop);
+  EXPECT_EQ(agent.stop_reason(), StopReason::kClosest);
   agent.reset(tight, 1);
-  EXPECT_NEAR(agent.stop_distance(), 0.075, 1e-12);
   EpisodicPose pose;
   const Vec3d goal(0.7, 0.0, -0.9);
   const auto a = run_ideal(agent, pose, goal, frame, 60);
@@ -229,40 +255,61 @@ TEST(Exchangeable, NeedsAPointGoalNeverThePrivilegedHandle) {
   Observation obs;
   obs.frame = &frame;
   EXPECT_THROW(agent->act(obs), UsageError);  // ObjectNav episode: no point goal
-  const auto names = agent_names();
+  const auto names = builtin_pipelines();
   EXPECT_NE(std::find(names.begin(), names.end(), "exchangeable"), names.end());
+  // It renders depth only (PointNav needs no semantic image).
+  EXPECT_EQ(agent->needs().sensors, kSensorDepth);
 }
 
 TEST(Exchangeable, ParametersAreValidated) {
   EXPECT_EQ(field_of({{"colour", 1}}), "params.colour");
-  EXPECT_EQ(field_of({{"map_size", 10}}), "params.map_size");
-  EXPECT_EQ(field_of({{"map_size", 100.5}}), "params.map_size");
-  EXPECT_EQ(field_of({{"map_resolution", 0}}), "params.map_resolution");
-  EXPECT_EQ(field_of({{"inflation", -0.1}}), "params.inflation");
-  EXPECT_EQ(field_of({{"stop_distance", 0}}), "params.stop_distance");
-  EXPECT_EQ(field_of({{"stop_distance", "near"}}), "params.stop_distance");
-  EXPECT_EQ(field_of({{"approach_depth", 9}}), "params.approach_depth");
-  EXPECT_EQ(field_of({{"max_collisions", 0}}), "params.max_collisions");
-  EXPECT_EQ(field_of({{"unknown_free", "yes"}}), "params.unknown_free");
-  EXPECT_EQ(field_of({{"clear_far_distance", 1e9}}), "params.clear_far_distance");
-  const PipelinePreset ok = preset({{"map_size", 256},
-                                    {"map_resolution", 0.05},
-                                    {"inflation", 0.2},
-                                    {"unknown_free", false},
-                                    {"stop_distance", 0.1},
-                                    {"approach_depth", 4}});
+  EXPECT_EQ(field_of({{"map", {{"size", 10}}}}), "params.map.size");
+  EXPECT_EQ(field_of({{"map", {{"size", 100.5}}}}), "params.map.size");
+  EXPECT_EQ(field_of({{"map", {{"resolution", 0}}}}), "params.map.resolution");
+  EXPECT_EQ(field_of({{"navigation", {{"inflation", -0.1}}}}), "params.navigation.inflation");
+  EXPECT_EQ(field_of({{"goal_selector", {{"stop_distance", 0}}}}),
+            "params.goal_selector.stop_distance");
+  EXPECT_EQ(field_of({{"goal_selector", {{"stop_distance", "near"}}}}),
+            "params.goal_selector.stop_distance");
+  EXPECT_EQ(field_of({{"navigation", {{"approach_depth", 9}}}}),
+            "params.navigation.approach_depth");
+  EXPECT_EQ(field_of({{"recovery", {{"max_collisions", 0}}}}), "params.recovery.max_collisions");
+  EXPECT_EQ(field_of({{"navigation", {{"unknown_free", "yes"}}}}),
+            "params.navigation.unknown_free");
+  EXPECT_EQ(field_of({{"recovery", {{"clear_far_distance", 1e9}}}}),
+            "params.recovery.clear_far_distance");
+  EXPECT_EQ(field_of({{"recovery", {{"type", "hope"}}}}), "params.recovery");
+  // The error says what was wrong and what was expected.
+  try {
+    make_agent(preset({{"navigation", {{"approach_depth", 9}}}}));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "test.json: params.navigation.approach_depth: 9 is out of range (expected an "
+              "integer in [1, 7])");
+  }
+  const PipelinePreset ok =
+      preset({{"map", {{"size", 256}, {"resolution", 0.05}}},
+              {"navigation", {{"inflation", 0.2}, {"unknown_free", false}, {"approach_depth", 4}}},
+              {"goal_selector", {{"stop_distance", 0.1}}}});
   EXPECT_NO_THROW(make_agent(ok));
-  const ExchangeableConfig c = exchangeable_config_from_preset(ok);
-  EXPECT_EQ(c.map_size, 256);
-  EXPECT_DOUBLE_EQ(c.map_resolution, 0.05);
-  EXPECT_FALSE(c.unknown_free);
-  ASSERT_TRUE(c.stop_distance.has_value());
-  EXPECT_DOUBLE_EQ(*c.stop_distance, 0.1);
-  // The JSON form reads back as the same config.
-  EXPECT_EQ(to_json(exchangeable_config_from_preset(preset(to_json(c)))), to_json(c));
-  // A preset file naming the agent goes through pipeline_from_json.
-  EXPECT_NO_THROW(
-      pipeline_from_json({{"agent", "exchangeable"}, {"params", {{"inflation", 0.1}}}}, "p.json"));
+  // The extension keeps the base preset's other parameters and modules.
+  EXPECT_EQ(ok.params["map"]["type"], "occupancy");
+  EXPECT_EQ(ok.params["map"]["size"], 256);
+  EXPECT_EQ(ok.params["navigation"]["type"], "point-planner");
+  EXPECT_EQ(ok.params["navigation"]["waypoint_distance"], 1.0);
+  EXPECT_EQ(ok.params["recovery"]["type"], "thesis");
+  // --describe shows the effective values.
+  const ordered_json d = describe_pipeline(ok);
+  bool found = false;
+  for (const auto& p : d["params"])
+    if (p["key"] == "navigation")
+      for (const auto& q : p["default"]["params"])
+        if (q["key"] == "approach_depth") {
+          EXPECT_EQ(q["default"], 4);
+          found = true;
+        }
+  EXPECT_TRUE(found) << d.dump(2);
 }
 
 namespace {

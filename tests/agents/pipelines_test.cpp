@@ -1,7 +1,8 @@
-// Unit tests of the modular pipelines: presets, temporal consistency, noise models, odometry,
-// and which privileged data the agents may touch.
+// Unit tests of the modular pipelines: presets and their extension, temporal consistency, noise
+// models, odometry, and which privileged data the agents may touch.
+#include <beyond/agents/modular_agent.hpp>
 #include <beyond/agents/modules.hpp>
-#include <beyond/agents/pipelines.hpp>
+#include <beyond/agents/registry.hpp>
 #include <beyond/core/error.hpp>
 
 #include <gtest/gtest.h>
@@ -16,13 +17,10 @@ using namespace beyond;
 
 namespace {
 
+/// A preset file's content: {"agent": agent, "params": params, "privileged": privileged}.
 PipelinePreset preset(const std::string& agent, const json& params, bool privileged = false) {
-  PipelinePreset p;
-  p.agent = agent;
-  p.params = params;
-  p.privileged = privileged;
-  p.source = "test.json";
-  return p;
+  return pipeline_from_json({{"agent", agent}, {"params", params}, {"privileged", privileged}},
+                            "test.json");
 }
 
 std::string field_of(const PipelinePreset& p) {
@@ -34,26 +32,44 @@ std::string field_of(const PipelinePreset& p) {
   return "<no InputError>";
 }
 
+std::unique_ptr<ModularAgent> modular(const PipelinePreset& p) {
+  std::unique_ptr<Agent> a = make_agent(p);
+  auto* m = dynamic_cast<ModularAgent*>(a.get());
+  if (m == nullptr) return nullptr;
+  a.release();
+  return std::unique_ptr<ModularAgent>(m);
+}
+
 }  // namespace
 
 TEST(PipelinePresets, NamedPresetsResolve) {
   const PipelinePreset bo = resolve_pipeline("beyond-oracle");
   EXPECT_TRUE(bo.privileged);
+  EXPECT_EQ(bo.agent, "modular");
   auto a = make_agent(bo);
   EXPECT_TRUE(a->needs_privileged());
   const PipelinePreset fr = resolve_pipeline("frontier");
   EXPECT_FALSE(fr.privileged);
   auto f = make_agent(fr);
   EXPECT_FALSE(f->needs_privileged());
-  const ModularConfig c = modular_config_from_preset(fr);
-  EXPECT_EQ(c.navigation, "planner");
-  EXPECT_EQ(c.goal_selector, "nearest-target");
-  const ModularConfig o = modular_config_from_preset(bo);
-  EXPECT_EQ(o.navigation, "oracle-follower");
-  EXPECT_TRUE(o.temporal_consistency);
-  EXPECT_EQ(o.period, 8);
-  // beyond-oracle without the handle is refused before any episode.
+  EXPECT_EQ(f->needs().sensors, kSensorDepth | kSensorSemantic);
+  EXPECT_EQ(fr.params["navigation"]["type"], "planner");
+  EXPECT_EQ(fr.params["goal_selector"]["type"], "nearest-target");
+  EXPECT_EQ(bo.params["navigation"]["type"], "oracle-follower");
+  EXPECT_EQ(bo.params["temporal_consistency"]["period"], 8);
+  // Every built-in preset is a file of lib/agents/presets/ and builds an agent.
+  for (const std::string& name : builtin_pipelines()) {
+    EXPECT_TRUE(fs::exists(fs::path(BEYOND_SOURCE_DIR) / "lib/agents/presets" / (name + ".json")))
+        << name;
+    const PipelinePreset p = resolve_pipeline(name);
+    EXPECT_NO_THROW(make_agent(p)) << name;
+    // The file itself, read as a user's file, gives the same preset.
+    const fs::path file = fs::path(BEYOND_SOURCE_DIR) / "lib/agents/presets" / (name + ".json");
+    EXPECT_EQ(to_json(resolve_pipeline(file.string())), to_json(p)) << name;
+  }
+  // A preset extending beyond-oracle must grant the handle itself: it is never inherited.
   EXPECT_THROW(make_agent(preset("beyond-oracle", json::object(), false)), UsageError);
+  EXPECT_NO_THROW(make_agent(preset("beyond-oracle", json::object(), true)));
 }
 
 TEST(PipelinePresets, ModulesAndParametersAreValidated) {
@@ -68,14 +84,21 @@ TEST(PipelinePresets, ModulesAndParametersAreValidated) {
   EXPECT_EQ(
       field_of(preset("frontier", {{"localisation", {{"type", "odometry"}, {"sigma_per_m", 2}}}})),
       "params.localisation.sigma_per_m");
-  EXPECT_EQ(field_of(preset("frontier", {{"stop_distance", 0}})), "params.stop_distance");
+  // A preset of the first format set the STOP distance at the top level: it reaches the goal
+  // selector that owns the rule now.
+  EXPECT_EQ(field_of(preset("frontier", {{"stop_distance", 0}})),
+            "params.goal_selector.stop_distance");
+  EXPECT_EQ(preset("frontier", {{"stop_distance", 0.5}}).params["goal_selector"]["stop_distance"],
+            0.5);
   EXPECT_EQ(field_of(preset("frontier", {{"temporal_consistency", {{"period", 0}}}})),
             "params.temporal_consistency.period");
   EXPECT_EQ(field_of(preset("frontier", {{"goal_selector", "network"}})), "params.goal_selector");
-  // Incompatible modules: a map-based goal selector (or planner) without a map.
+  // Incompatible modules: goal selection and navigation without a map.
   EXPECT_EQ(field_of(preset("frontier", {{"map", "none"}})), "params.goal_selector");
   EXPECT_EQ(field_of(preset("beyond-oracle", {{"map", "none"}}, true)), "params.goal_selector");
   EXPECT_EQ(field_of(preset("frontier", {{"map", {{"size", 4}}}})), "params.map.size");
+  EXPECT_EQ(field_of(preset("modular", {{"navigation", {{"planner", "astar"}}}})),
+            "params.navigation.type");  // no base to inherit the type from
   // A valid composition.
   const PipelinePreset ok =
       preset("frontier", {{"perception",
@@ -88,19 +111,36 @@ TEST(PipelinePresets, ModulesAndParametersAreValidated) {
                           {"goal_selector", {{"type", "nearest-target"}, {"frontier", "largest"}}},
                           {"navigation", {{"type", "planner"}, {"planner", "astar"}}}});
   EXPECT_NO_THROW(make_agent(ok));
-  const ModularConfig c = modular_config_from_preset(ok);
-  EXPECT_DOUBLE_EQ(c.semantic_noise.miss_rate, 0.2);
-  EXPECT_TRUE(c.depth_noise.enabled);
-  EXPECT_EQ(c.localisation, "odometry");
-  EXPECT_EQ(c.frontier, "largest");
-  EXPECT_EQ(c.planner, "astar");
-  // The JSON form of a config reads back as the same config.
-  const ModularConfig again = modular_config_from_preset(preset("frontier", [&] {
-    json j = to_json(c);
-    j.erase("pipeline");
-    return j;
-  }()));
-  EXPECT_EQ(to_json(again), to_json(c));
+  EXPECT_EQ(ok.params["perception"]["miss_rate"], 0.2);
+  EXPECT_EQ(ok.params["goal_selector"]["frontier"], "largest");
+  EXPECT_EQ(ok.params["goal_selector"]["stop_distance"], 0.7);  // kept from frontier
+  EXPECT_EQ(ok.params["navigation"]["inflation"], 0.18);        // likewise
+  // A resolved preset written back out reads as the same preset.
+  EXPECT_EQ(to_json(pipeline_from_json(to_json(ok), "again.json")), to_json(ok));
+}
+
+TEST(PipelinePresets, RegistryListsEveryRoleAndItsParameters) {
+  std::map<std::string, std::set<std::string>> by_role;
+  for (const ModuleInfo* m : registered_modules()) by_role[m->role].insert(m->name);
+  const std::map<std::string, std::set<std::string>> expected = {
+      {"agent", {"forward-only", "modular", "oracle", "random"}},
+      {"perception", {"gt", "noisy"}},
+      {"depth", {"gt", "kinect"}},
+      {"localisation", {"gt", "odometry"}},
+      {"map", {"none", "occupancy", "semantic-occupancy"}},
+      {"goal_selector", {"nearest-target", "point-goal"}},
+      {"navigation", {"oracle-follower", "planner", "point-planner"}},
+      {"recovery", {"none", "thesis"}}};
+  EXPECT_EQ(by_role, expected);
+  const ModuleInfo* planner = find_module("navigation", "planner");
+  ASSERT_NE(planner, nullptr);
+  const auto params = planner->describe(json::object(), "x", "params.navigation.");
+  ASSERT_EQ(params.size(), 2u);
+  EXPECT_EQ(params[0].key, "planner");
+  EXPECT_EQ(params[0].default_value, "fmm");
+  EXPECT_EQ(params[1].key, "inflation");
+  EXPECT_EQ(params[1].range, "[0, 1]");
+  EXPECT_EQ(params[1].unit, "m");
 }
 
 TEST(TemporalConsistency, ReplacesTheGoalEveryPeriodAndWhenNear) {
@@ -160,15 +200,16 @@ TEST(Perception, SemanticNoiseRatesMatch) {
   n.miss_rate = 0.2;
   n.confusion_rate = 0.1;
   n.false_positive_rate = 0.3;
-  Perception p(n);
+  NoisySemantics p(n);
   const int labels = 10, k = 10;
-  SensorSpec spec;
-  p.reset(7, labels, spec);
+  p.reset(7, labels);
   const Frame in = object_frame(k, labels);
+  Frame out;
   int instances = 0, missed = 0, detected = 0, confused = 0, fp_frames = 0;
   const int frames = 4000;
   for (int it = 0; it < frames; ++it) {
-    const Frame& out = p.perceive(in);
+    out = in;
+    p.apply(out);
     for (int o = 0; o < k; ++o) {
       // Pixel (60, 8 o + 3) belongs to object o + 1 (rows 56..63 are objects).
       const size_t i = static_cast<size_t>(60 * in.width + 8 * o + 3);
@@ -197,29 +238,31 @@ TEST(Perception, SemanticNoiseRatesMatch) {
   EXPECT_LE(fp_rate, 0.3 + 0.03);
   EXPECT_GE(fp_rate, 0.3 * 0.95 - 0.03);
   // Ground truth is untouched without noise; the same seed gives the same noise.
-  Perception clean;
-  clean.reset(7, labels, spec);
-  EXPECT_EQ(&clean.perceive(in), &in);
-  Perception a(n), b(n);
-  a.reset(3, labels, spec);
-  b.reset(3, labels, spec);
-  EXPECT_EQ(a.perceive(in).category, b.perceive(in).category);
+  EXPECT_FALSE(NoisySemantics(SemanticNoise{}).modifies());
+  EXPECT_TRUE(p.modifies());
+  NoisySemantics a(n), b(n);
+  a.reset(3, labels);
+  b.reset(3, labels);
+  Frame fa = in, fb = in;
+  a.apply(fa);
+  b.apply(fb);
+  EXPECT_EQ(fa.category, fb.category);
 }
 
 TEST(Perception, KinectDepthSigmaAndDropoutMatch) {
   DepthNoise d;
-  d.enabled = true;
   d.sigma_coeff = 0.004;
   d.dropout = 0.05;
-  Perception p({}, d);
+  KinectDepth p(d);
   SensorSpec spec;  // 0.5 - 5.0 m, metres
-  p.reset(11, 1, spec);
+  p.reset(11, spec);
   for (float depth : {1.5f, 3.f}) {
     const Frame in = object_frame(16, 2, depth);
     double sum = 0, sum2 = 0;
     long n = 0, dropped = 0, total = 0;
     for (int it = 0; it < 20; ++it) {
-      const Frame& out = p.perceive(in);
+      Frame out = in;
+      p.apply(out);
       for (float v : out.depth) {
         ++total;
         if (v == static_cast<float>(spec.min_depth)) {
@@ -241,18 +284,18 @@ TEST(Perception, KinectDepthSigmaAndDropoutMatch) {
   spec.normalize_depth = true;
   DepthNoise only_sigma = d;
   only_sigma.dropout = 0;
-  Perception q({}, only_sigma);
-  q.reset(5, 1, spec);
+  KinectDepth q(only_sigma);
+  q.reset(5, spec);
   const float v = static_cast<float>((3.0 - 0.5) / 4.5);
-  Frame in = object_frame(16, 2, v);
+  Frame out = object_frame(16, 2, v);
   double sum2 = 0;
-  const Frame& out = q.perceive(in);
+  q.apply(out);
   for (float x : out.depth) sum2 += std::pow((x - v) * 4.5, 2);
   EXPECT_NEAR(std::sqrt(sum2 / out.depth.size()), 0.004 * 9, 0.1 * 0.004 * 9);
 }
 
 TEST(Localisation, GroundTruthPassesThrough) {
-  Localisation gt;
+  TrueLocaliser gt;
   gt.reset(1);
   const EpisodicPose p{1.0, 0.0, -2.0, 0.5};
   const EpisodicPose e = gt.update(p);
@@ -262,7 +305,7 @@ TEST(Localisation, GroundTruthPassesThrough) {
 }
 
 TEST(Localisation, NoiselessOdometryIntegratesTheTruePath) {
-  Localisation odo(true, OdometryNoise{0.0, 0.0});
+  OdometryLocaliser odo(OdometryNoise{0.0, 0.0});
   odo.reset(1);
   EpisodicPose truth;
   odo.update(truth);
@@ -288,7 +331,7 @@ TEST(Localisation, OdometryDriftGrowsLikeARandomWalk) {
   double tyaw2 = 0;
   for (int r = 0; r < runs; ++r) {
     // Straight ahead: only translation noise.
-    Localisation odo(true, noise);
+    OdometryLocaliser odo(noise);
     odo.reset(derive_seed(99, static_cast<uint64_t>(r)));
     EpisodicPose truth;
     odo.update(truth);
@@ -302,7 +345,7 @@ TEST(Localisation, OdometryDriftGrowsLikeARandomWalk) {
     ez2 += std::pow(e.z - truth.z, 2);
     eyaw2 += std::pow(e.yaw, 2);
     // Turning in place: only rotation noise.
-    Localisation turn(true, noise);
+    OdometryLocaliser turn(noise);
     turn.reset(derive_seed(7, static_cast<uint64_t>(r)));
     EpisodicPose t2;
     turn.update(t2);
@@ -357,7 +400,8 @@ class SpyOracle : public NavigationOracle {
 }  // namespace
 
 TEST(PipelinePrivileges, FrontierNeverReadsPrivilegedData) {
-  auto agent = make_modular_agent(resolve_pipeline("frontier"));
+  auto agent = modular(resolve_pipeline("frontier"));
+  ASSERT_TRUE(agent);
   EXPECT_FALSE(agent->needs_privileged());
   EpisodeInfo info;
   info.target_category = "chair";
@@ -389,37 +433,13 @@ TEST(PipelinePrivileges, FrontierNeverReadsPrivilegedData) {
   EXPECT_TRUE(spy.calls.empty());
 }
 
-TEST(PipelinePrivileges, BeyondOracleUsesOnlyTheNavigationOracle) {
-  auto agent = make_modular_agent(resolve_pipeline("beyond-oracle"));
-  EpisodeInfo info;
-  info.target_category = "chair";
-  info.sensor = sensor_preset("fast");
-  agent->reset(info, 3);
-  const Frame f = test::far_frame(info.sensor);
-  SpyOracle spy;
-  Observation obs;
-  obs.frame = &f;
-  obs.privileged = nullptr;  // act_with must not need the handle itself
-  const Action a = agent->act_with(obs, &spy);
-  // With nothing but open floor in view it explores toward a frontier with the follower.
-  EXPECT_NE(a, Action::Stop) << agent->stop_reason();
-  EXPECT_GT(spy.calls["path_distance"], 0);
-  EXPECT_GT(spy.calls["simulate"], 0);
-  EXPECT_GT(spy.calls["is_navigable"], 0);
-  for (const auto& [name, n] : spy.calls)
-    EXPECT_TRUE(name == "path_distance" || name == "simulate" || name == "is_navigable" ||
-                name == "start")
-        << name;
-  // Without a handle, act() refuses rather than guessing.
-  EXPECT_THROW(agent->act(obs), UsageError);
-}
-
 TEST(PipelinePrivileges, BeyondOracleStopsAtANonNavigableGoal) {
   class NowhereOracle : public SpyOracle {
    public:
     bool is_navigable(const Vec3f&) const override { return false; }
   };
-  auto agent = make_modular_agent(resolve_pipeline("beyond-oracle"));
+  auto agent = modular(resolve_pipeline("beyond-oracle"));
+  ASSERT_TRUE(agent);
   EpisodeInfo info;
   info.sensor = sensor_preset("fast");
   agent->reset(info, 3);
@@ -428,5 +448,5 @@ TEST(PipelinePrivileges, BeyondOracleStopsAtANonNavigableGoal) {
   Observation obs;
   obs.frame = &f;
   EXPECT_EQ(agent->act_with(obs, &o), Action::Stop);
-  EXPECT_EQ(agent->stop_reason(), "non-navigable-goal");
+  EXPECT_EQ(agent->stop_reason(), StopReason::kNonNavigableGoal);
 }

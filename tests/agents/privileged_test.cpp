@@ -157,3 +157,57 @@ TEST(PrivilegedHandle, WorksOnPointNav) {
   EXPECT_EQ(task.measures().success, 1.0);
   EXPECT_GT(task.measures().spl, 0.8);
 }
+
+namespace {
+
+/// Runs `agent` for up to `steps` steps of the chair episode with the handle granted, on
+/// open-floor frames (nothing seen), and returns what it asked the handle.
+PrivilegedUsage usage_of(Agent& agent, int steps) {
+  ObjectNavTask task(wall_navmesh(), fields());
+  const PrivilegedHandle h(task);
+  EXPECT_TRUE(task.reset(chair_episode(on_floor(7, 7), 0.4)));
+  EpisodeInfo info;
+  info.target_category = "chair";
+  info.sensor = sensor_preset("fast");
+  info.success_distance = task.success_distance();
+  agent.reset(info, 1);
+  Frame frame;
+  frame.width = info.sensor.width;
+  frame.height = info.sensor.height;
+  frame.depth.assign(frame.num_pixels(), static_cast<float>(info.sensor.max_depth));
+  frame.object_id.assign(frame.num_pixels(), 0);
+  frame.category.assign(frame.num_pixels(), -1);
+  for (int t = 0; t < steps && !task.done(); ++t) {
+    Observation obs;
+    obs.frame = &frame;
+    obs.step = task.steps();
+    obs.gps_compass = episodic_pose(task.start_state(), task.state());
+    obs.privileged = &h;
+    task.step(agent.act(obs), false);
+  }
+  return h.usage();
+}
+
+}  // namespace
+
+TEST(PipelinePrivileges, BeyondOracleNeverAsksForTheObjectGoal) {
+  // BEyond with Oracle gets the whole handle, as the evaluator grants it; it may use only its
+  // navigation queries. The handle counts every call, so a module that read the goal distance
+  // or the oracle's action would show here.
+  auto agent = make_agent(resolve_pipeline("beyond-oracle"));
+  const PrivilegedUsage u = usage_of(*agent, 40);
+  EXPECT_EQ(u.goal_queries(), 0) << "distance_to_goal " << u.distance_to_goal << ", distance_from "
+                                 << u.distance_from << ", best_next_action " << u.best_next_action
+                                 << ", pose " << u.pose;
+  EXPECT_GT(u.path_distance, 0);  // it did navigate through the handle
+  EXPECT_GT(u.simulate, 0);
+  EXPECT_GT(u.is_navigable, 0);
+  // The same count on the goal oracle: its every step asks for the goal.
+  auto oracle = make_agent(resolve_pipeline("oracle"));
+  EXPECT_GT(usage_of(*oracle, 10).best_next_action, 0);
+  // And frontier, granted the handle by a user's preset, still asks nothing at all.
+  auto frontier = make_agent(pipeline_from_json({{"agent", "frontier"}, {"privileged", true}},
+                                                "frontier-privileged.json"));
+  const PrivilegedUsage f = usage_of(*frontier, 40);
+  EXPECT_EQ(f.goal_queries() + f.path_distance + f.simulate + f.is_navigable + f.start + f.path, 0);
+}

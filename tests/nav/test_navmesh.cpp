@@ -254,6 +254,63 @@ TEST(NavMeshSettings, BadValuesNameTheField) {
   EXPECT_THROW(NavMesh::build(floor_scene(), s), InputError);
 }
 
+TEST(NavMeshSettings, ErrorsHaveTheParamTableFormat) {
+  auto error_of = [](const json& j) -> std::string {
+    try {
+      navmesh_settings_from_json(j, "settings.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "<no error>";
+  };
+  EXPECT_EQ(error_of({{"agent_radius", -0.1}}),
+            "settings.json: agent_radius: -0.1 is out of range (expected a number in [0, 5])");
+  EXPECT_EQ(error_of({{"agent_max_slope", 90.0}}),
+            "settings.json: agent_max_slope: 90 is out of range (expected a number in [0, 90))");
+  EXPECT_EQ(error_of({{"verts_per_poly", 7}}),
+            "settings.json: verts_per_poly: 7 is out of range (expected an integer in [3, 6])");
+  EXPECT_EQ(error_of({{"cell_size", "0.05"}}),
+            "settings.json: cell_size: \"0.05\" is not a number (expected a number in [0.0001, "
+            "1])");
+  EXPECT_EQ(error_of({{"filter_ledge_spans", 1}}),
+            "settings.json: filter_ledge_spans: 1 is not a boolean (expected true or false)");
+  EXPECT_EQ(error_of({{"agent_height", 0.3}}),
+            "settings.json: agent_height: 0.3 is under 3 cell heights (expected a number above 2 "
+            "x cell_height = 0.4; Recast needs 3 whole cells)");
+  EXPECT_EQ(error_of({{"agent_radus", 0.1}}).substr(0, 61),
+            "settings.json: agent_radus: unknown parameter (expected one o");
+  EXPECT_EQ(error_of(json::array()).substr(0, 65),
+            "settings.json: [] is not an object (expected an object with keys ");
+  // An integral float is an integer, as before.
+  EXPECT_EQ(navmesh_settings_from_json(json::parse(R"({"verts_per_poly": 5.0})")).verts_per_poly,
+            5);
+  NavMeshSettings s;
+  s.cell_size = std::nan("");
+  try {
+    s.validate();
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "navmesh settings: cell_size: nan is out of range (expected a number in [0.0001, "
+              "1])");
+  }
+}
+
+TEST(NavMeshSettings, ToJsonAndHashAreUnchanged) {
+  // The hash keys navmesh caches: the table must keep the canonical JSON byte for byte.
+  EXPECT_EQ(to_json(NavMeshSettings{}).dump(),
+            R"({"agent_height":1.5,"agent_max_climb":0.2,"agent_max_slope":45.0,)"
+            R"("agent_radius":0.1,"cell_height":0.2,"cell_size":0.05,"detail_sample_dist":6.0,)"
+            R"("detail_sample_max_error":1.0,"edge_max_error":1.3,"edge_max_len":12.0,)"
+            R"("filter_ledge_spans":true,"filter_low_hanging_obstacles":true,)"
+            R"("filter_walkable_low_height_spans":true,"region_merge_size":20.0,)"
+            R"("region_min_size":20.0,"verts_per_poly":6})");
+  EXPECT_EQ(NavMeshSettings{}.hash(), 5116470063147763748ull);
+  EXPECT_EQ(agent_preset("habitat-mp3d-2020").navmesh_settings().hash(), 15189613304574305824ull);
+  EXPECT_EQ(agent_preset("vribot").navmesh_settings().hash(), 16863880002747686226ull);
+  EXPECT_EQ(navmesh_settings_params().describe().size(), 16u);
+}
+
 TEST(AgentSpec, PresetsAndDerivedSettings) {
   const std::vector<std::string> names = agent_preset_names();
   EXPECT_EQ(names, (std::vector<std::string>{"default", "habitat-mp3d-2020", "locobot", "vribot"}));
@@ -300,6 +357,38 @@ TEST(AgentSpec, JsonRoundTripAndErrors) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "wheelbase");
   }
+}
+
+TEST(AgentSpec, ErrorsHaveTheParamTableFormatAndToJsonIsUnchanged) {
+  auto error_of = [](const json& j) -> std::string {
+    try {
+      agent_spec_from_json(j, "agent.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "<no error>";
+  };
+  EXPECT_EQ(error_of({{"radius", -1.0}}),
+            "agent.json: radius: -1 is out of range (expected a number in [0, 5])");
+  EXPECT_EQ(error_of({{"max_slope", 90}}),
+            "agent.json: max_slope: 90 is out of range (expected a number in [0, 90))");
+  EXPECT_EQ(error_of({{"height", nullptr}}),
+            "agent.json: height: null is not a number (expected a number in [0.01, 10])");
+  EXPECT_EQ(error_of({{"wheelbase", 0.3}}),
+            "agent.json: wheelbase: unknown parameter (expected one of: radius, height, "
+            "max_climb, max_slope, sensor_height, name)");
+  EXPECT_EQ(error_of({{"name", ""}}),
+            "agent.json: name: \"\" is empty (expected a non-empty string)");
+  EXPECT_EQ(error_of({{"name", 3}}),
+            "agent.json: name: 3 is not a string (expected a non-empty string)");
+  EXPECT_EQ(error_of(json::array()).substr(0, 62),
+            "agent.json: [] is not an object (expected an object with keys ");
+  // The bytes of to_json feed run fingerprints.
+  EXPECT_EQ(to_json(agent_preset("habitat-mp3d-2020")).dump(),
+            R"({"height":0.88,"max_climb":0.2,"max_slope":45.0,"name":"habitat-mp3d-2020",)"
+            R"("radius":0.18,"sensor_height":0.88})");
+  for (const auto& n : agent_preset_names())
+    EXPECT_EQ(agent_spec_from_json(to_json(agent_preset(n))), agent_preset(n)) << n;
 }
 
 // ---------------------------------------------------------------------------------------------

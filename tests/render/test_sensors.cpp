@@ -568,11 +568,91 @@ TEST(SensorSpecs, BadJsonNamesTheField) {
   EXPECT_EQ(field_of({{"max_depth", nullptr}}), "max_depth");
   EXPECT_EQ(field_of({{"proximity", {{"rays", 0}}}}), "proximity.rays");
   EXPECT_EQ(field_of({{"proximity", {{"range", 2}}}}), "proximity.range");
+  EXPECT_EQ(field_of({{"proximity", 3}}), "proximity");
+  EXPECT_EQ(field_of({{"name", ""}}), "name");
+  EXPECT_EQ(field_of({{"width", 16}, {"height", 8000}}), "height");
   // Missing keys keep the fast preset; vfov null = square pixels.
   const SensorSpec s = sensor_spec_from_json({{"width", 320}, {"vfov_deg", nullptr}});
   EXPECT_EQ(s.width, 320);
   EXPECT_EQ(s.height, 128);
   EXPECT_FALSE(s.vfov_deg.has_value());
+}
+
+TEST(SensorSpecs, ErrorsHaveTheParamTableFormat) {
+  auto error_of = [](const json& j) -> std::string {
+    try {
+      sensor_spec_from_json(j, "spec.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "<no error>";
+  };
+  EXPECT_EQ(error_of({{"hfov_deg", 180}}),
+            "spec.json: hfov_deg: 180 is out of range (expected a number in (0, 170])");
+  EXPECT_EQ(error_of({{"width", 0}}),
+            "spec.json: width: 0 is out of range (expected an integer in [1, 8192])");
+  EXPECT_EQ(error_of({{"vfov_deg", "wide"}}),
+            "spec.json: vfov_deg: \"wide\" is not a number (expected a number in (0, 170])");
+  EXPECT_EQ(error_of({{"max_depth", nullptr}}),
+            "spec.json: max_depth: null is not a number (expected a number in (0, 1000])");
+  EXPECT_EQ(error_of({{"min_depth", 3.0}, {"max_depth", 2.0}}),
+            "spec.json: max_depth: 2 is not above min_depth (expected a number in (3, 1000])");
+  EXPECT_EQ(error_of({{"normalize_depth", 1}}),
+            "spec.json: normalize_depth: 1 is not a boolean (expected true or false)");
+  EXPECT_EQ(error_of({{"hfov", 90}}),
+            "spec.json: hfov: unknown parameter (expected one of: width, height, hfov_deg, "
+            "vfov_deg, sensor_height, min_depth, max_depth, normalize_depth, rgb_shading, name, "
+            "proximity)");
+  EXPECT_EQ(error_of({{"proximity", {{"rays", 0}}}}),
+            "spec.json: proximity.rays: 0 is out of range (expected an integer in [1, 4096])");
+  EXPECT_EQ(error_of({{"proximity", {{"range", 2}}}}),
+            "spec.json: proximity.range: unknown parameter (expected one of: rays, fov_deg, "
+            "height, max_range)");
+  EXPECT_EQ(error_of({{"name", ""}}),
+            "spec.json: name: \"\" is empty (expected a non-empty string)");
+  EXPECT_EQ(error_of({{"width", 16}, {"height", 8000}}),
+            "spec.json: height: 8000 makes the square-pixel vertical field of view exceed 170 deg "
+            "(expected vfov_deg set, or a height in [1, 221] for width 16 and hfov_deg 79)");
+  EXPECT_EQ(error_of({{"width", 16}, {"height", 221}}), "<no error>");
+  EXPECT_EQ(error_of({{"width", 16}, {"height", 222}}).substr(0, 23), "spec.json: height: 222 ");
+  // Integral floats are integers, as before.
+  EXPECT_EQ(sensor_spec_from_json(json::parse(R"({"width": 64.0})")).width, 64);
+  // Values set in code: the same messages from validate().
+  SensorSpec s = sensor_preset("fast");
+  s.proximity.max_range = 0;
+  try {
+    s.validate();
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "sensor spec: proximity.max_range: 0 is out of range (expected a number in (0, "
+              "1000])");
+  }
+}
+
+TEST(SensorSpecs, ToJsonKeysAndValuesAreUnchanged) {
+  // These bytes feed run fingerprints: the table must keep them.
+  EXPECT_EQ(to_json(sensor_preset("vribot")).dump(),
+            R"({"height":480,"hfov_deg":58.0,"max_depth":4.0,"min_depth":0.8,"name":"vribot",)"
+            R"("normalize_depth":false,"proximity":{"fov_deg":180.0,"height":0.25,)"
+            R"("max_range":4.0,"rays":19},"rgb_shading":false,"sensor_height":0.95,)"
+            R"("vfov_deg":43.0,"width":640})");
+  EXPECT_EQ(to_json(sensor_preset("fast")).dump(),
+            R"({"height":128,"hfov_deg":79.0,"max_depth":5.0,"min_depth":0.5,"name":"fast",)"
+            R"("normalize_depth":false,"proximity":{"fov_deg":180.0,"height":0.25,)"
+            R"("max_range":4.0,"rays":19},"rgb_shading":false,"sensor_height":0.88,)"
+            R"("vfov_deg":null,"width":128})");
+  SensorSpec s = sensor_preset("habitat-mp3d-2020");
+  s.name = "custom";
+  s.vfov_deg = 0.1 + 0.2;
+  s.rgb_shading = true;
+  s.proximity.rays = 7;
+  const json j = to_json(s);
+  EXPECT_EQ(sensor_spec_from_json(json::parse(j.dump()), "rt"), s);
+  EXPECT_EQ(to_json(sensor_spec_from_json(j)).dump(), j.dump());
+  // The tables describe every scalar field once.
+  EXPECT_EQ(sensor_spec_params().describe().size(), 9u);
+  EXPECT_EQ(proximity_spec_params().keys_text(), "one of: rays, fov_deg, height, max_range");
 }
 
 // --- PNG / NPY ----------------------------------------------------------------------------------
@@ -732,7 +812,7 @@ TEST(CliRender, WritesPngAndNpy) {
   const std::string scene = "'" + (dir.path / "room.glb").string() + "'";
   for (const char* sensor : {"depth", "semantic", "rgb"}) {
     const fs::path out = dir.path / (std::string(sensor) + ".png");
-    ASSERT_EQ(run_beyond("render --scene " + scene + " --agent fast --pose 0,0,0,0 --sensor " +
+    ASSERT_EQ(run_beyond("render --scene " + scene + " --sensor fast --pose 0,0,0,0 --image " +
                          sensor + " --out '" + out.string() + "'"),
               0)
         << sensor;
@@ -754,7 +834,7 @@ TEST(CliRender, WritesPngAndNpy) {
   // Depth as .npy: float32, (480, 640) for the Habitat preset, metres with --metric-depth.
   const fs::path npy = dir.path / "depth.npy";
   ASSERT_EQ(run_beyond("render --scene " + scene +
-                       " --agent habitat-mp3d-2020 --metric-depth --pose 0,0,0,0,0 --sensor depth "
+                       " --sensor habitat-mp3d-2020 --metric-depth --pose 0,0,0,0,0 --image depth "
                        "--out '" +
                        npy.string() + "'"),
             0);
@@ -779,6 +859,7 @@ TEST(CliRender, BadArgumentsExitTwo) {
   EXPECT_EQ(run_beyond("render --scene " + scene + " --pose 0,0,0,nan" + out), 2);
   EXPECT_EQ(run_beyond("render --scene " + scene + " --pose 0,0,0,0 --agent nope" + out), 2);
   EXPECT_EQ(run_beyond("render --scene " + scene + " --pose 0,0,0,0 --sensor sonar" + out), 2);
+  EXPECT_EQ(run_beyond("render --scene " + scene + " --pose 0,0,0,0 --image sonar" + out), 2);
   EXPECT_EQ(run_beyond("render --scene " + scene + " --pose 0,0,0,0 --out x.jpg"), 2);
   EXPECT_FALSE(fs::exists(dir.path / "x.png"));
 }

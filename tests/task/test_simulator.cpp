@@ -70,6 +70,42 @@ TEST(Simulator, ActionSpecDefaultsAndJsonRoundTrip) {
   EXPECT_THROW(action_spec_from_json(json::array()), InputError);
 }
 
+TEST(Simulator, ActionSpecErrorsHaveTheParamTableFormat) {
+  auto error_of = [](const json& j) -> std::string {
+    try {
+      action_spec_from_json(j, "task.json: actions");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "<no error>";
+  };
+  EXPECT_EQ(error_of({{"forward_step_size", 0}}),
+            "task.json: actions: forward_step_size: 0 is out of range (expected a number in (0, "
+            "inf))");
+  EXPECT_EQ(error_of({{"turn_angle", 190}}),
+            "task.json: actions: turn_angle: 190 is out of range (expected a number in (0, 180])");
+  EXPECT_EQ(error_of({{"max_tilt", 91}}),
+            "task.json: actions: max_tilt: 91 is out of range (expected a number in [0, 90])");
+  EXPECT_EQ(error_of({{"allow_sliding", 1}}),
+            "task.json: actions: allow_sliding: 1 is not a boolean (expected true or false)");
+  EXPECT_EQ(error_of({{"turn_angel", 10}}),
+            "task.json: actions: turn_angel: unknown parameter (expected one of: "
+            "forward_step_size, turn_angle, tilt_angle, max_tilt, allow_sliding)");
+  ActionSpec a;
+  a.tilt_angle = 0;
+  try {
+    a.validate();
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "action spec: tilt_angle: 0 is out of range (expected a number in (0, 180])");
+  }
+  // The bytes of to_json feed task fingerprints.
+  EXPECT_EQ(to_json(ActionSpec{}).dump(),
+            R"({"allow_sliding":false,"forward_step_size":0.25,"max_tilt":90.0,)"
+            R"("tilt_angle":30.0,"turn_angle":30.0})");
+}
+
 TEST(Simulator, YawFromQuaternionInvertsYawToQuat) {
   for (double y : {0.0, 0.3, -1.2, 2.5, -3.0, kPi / 2}) {
     EXPECT_NEAR(yaw_from_quat_xyzw(yaw_to_quat_xyzw(y)), y, 1e-12) << y;

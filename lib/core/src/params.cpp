@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace beyond {
 
@@ -24,6 +25,12 @@ std::string fmt_number(double v) {
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, v);
     if (std::strtod(buf, nullptr) == v) break;
+  }
+  // %g takes an exponent once it reaches the precision ("2e+01" for 20, "1e+03" for 1000):
+  // print those without one (more digits only, so it still reads back the same).
+  if (const char* e = std::strchr(buf, 'e')) {
+    const int exponent = std::atoi(e + 1);
+    if (exponent >= 0 && exponent < 17) std::snprintf(buf, sizeof buf, "%.*g", exponent + 1, v);
   }
   return buf;
 }
@@ -64,6 +71,15 @@ long long read_integer(const json& v, const std::string& file, const std::string
                        long long lo, long long hi) {
   const std::string expected =
       "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  // JSON has one number type: an integral float (4.0, as some writers put it) is an integer.
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || x != std::floor(x))
+      fail(file, field, shown(v) + " is not an integer", expected);
+    if (x < static_cast<double>(lo) || x > static_cast<double>(hi) || std::abs(x) >= 9.2e18)
+      fail(file, field, shown(v) + " is out of range", expected);
+    return static_cast<long long>(x);
+  }
   if (!v.is_number_integer()) fail(file, field, shown(v) + " is not an integer", expected);
   // Unsigned values above the signed range read as out of range, never wrap.
   if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))

@@ -1,20 +1,133 @@
 #include <beyond/core/error.hpp>
-#include <beyond/core/json_util.hpp>
 #include <beyond/episodes/spec.hpp>
 
 #include <algorithm>
-#include <set>
+#include <climits>
+#include <limits>
 
 namespace beyond {
 
 namespace {
 
-void reject_unknown_keys(const JsonField& f, const std::set<std::string>& known) {
-  if (!f.value().is_object()) f.fail("expected an object");
-  for (auto it = f.value().begin(); it != f.value().end(); ++it)
-    if (!known.count(it.key()))
-      throw InputError(f.file(), f.path().empty() ? it.key() : f.path() + "." + it.key(),
-                       "unknown key");
+constexpr const char* kFormat = "beyond-episode-spec/1";
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using params_detail::fail;
+using params_detail::fmt_number;
+using params_detail::shown;
+
+/// The table's part of object `j` (at `prefix`, e.g. "bins[0]."): the keys the table reads. The
+/// `extra` keys are left to the caller; any other key is an unknown parameter. With
+/// `null_is_default`, a null value counts as absent (the spec's keys always read that way).
+template <class T>
+json table_part(const ParamTable<T>& table, const json& j, const std::string& source,
+                const std::string& prefix, const std::vector<std::string>& extra,
+                bool null_is_default) {
+  std::vector<std::string> valid;
+  for (const ParamInfo& p : table.describe()) valid.push_back(p.key);
+  valid.insert(valid.end(), extra.begin(), extra.end());
+  if (!j.is_object())
+    fail(source, prefix.empty() ? prefix : prefix.substr(0, prefix.size() - 1),
+         shown(j) + " is not an object", "an object with keys " + params_detail::one_of(valid));
+  json part = json::object();
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (table.has(it.key())) {
+      if (!(null_is_default && it->is_null())) part[it.key()] = *it;
+    } else if (std::find(extra.begin(), extra.end(), it.key()) == extra.end()) {
+      fail(source, prefix + it.key(), "unknown parameter", params_detail::one_of(valid));
+    }
+  }
+  return part;
+}
+
+/// j[key] as a string; absent or null keeps `fallback` unless `required`.
+std::string read_string(const json& j, const std::string& key, const std::string& source,
+                        const std::string& field, const std::string& fallback, bool required,
+                        const std::string& expected) {
+  const auto it = j.find(key);
+  if (it == j.end() || (!required && it->is_null())) {
+    if (required) fail(source, field, "missing", expected);
+    return fallback;
+  }
+  if (!it->is_string()) fail(source, field, shown(*it) + " is not a string", expected);
+  return it->get<std::string>();
+}
+
+}  // namespace
+
+const ParamTable<EpisodeSpec>& episode_spec_params() {
+  using S = EpisodeSpec;
+  static const ParamTable<S> table = [] {
+    ParamTable<S> t;
+    t.choice("task", &S::task, {"objectnav", "pointnav"}, "the kind of episodes")
+        .integer("episodes_per_class", &S::episodes_per_class, 1, 1000000, "",
+                 "episodes per bin, per class, per scene")
+        .number("success_distance", &S::success_distance, 0.0, kInf, "m",
+                "success radius around the goal's view points", true, true)
+        .number("same_floor_max_dy", &S::same_floor_max_dy, 0.0, kInf, "m",
+                "|start.y - goal.y| limit", true, true)
+        .number("min_island_radius", &S::min_island_radius, 0.0, kInf, "m",
+                "start island radius lower bound", false, true)
+        .integer("max_retries", &S::max_retries, 1, INT_MAX, "",
+                 "candidate starts drawn per episode before giving up")
+        .integer("episodes_per_set", &S::episodes_per_set, 0, 100000000, "",
+                 "PointNav: episodes per bin per scene; 0 = episodes_per_class x classes")
+        .integer("starts_per_goal", &S::starts_per_goal, 1, 100000, "",
+                 "PointNav: episodes drawn around one goal point")
+        .integer("max_goal_retries", &S::max_goal_retries, 1, INT_MAX, "",
+                 "PointNav: goal points tried per group of starts_per_goal episodes");
+    return t;
+  }();
+  return table;
+}
+
+const ParamTable<ViewPointSpec>& view_point_spec_params() {
+  using V = ViewPointSpec;
+  static const ParamTable<V> table = [] {
+    ParamTable<V> t;
+    t.number("grid", &V::grid, 0.01, 1.0, "m", "spacing of candidate points around each object")
+        .number("max_distance", &V::max_distance, 0.0, kInf, "m",
+                "max horizontal distance from the object's box", true, true)
+        .integer("visibility_samples", &V::visibility_samples, 1, INT_MAX, "",
+                 "points sampled on the object for the visible fraction (iou)")
+        .number("min_iou", &V::min_iou, 0.0, 1.0, "",
+                "a view point must see more than this fraction of the object", false, true);
+    return t;
+  }();
+  return table;
+}
+
+const ParamTable<EpisodeBin>& episode_bin_params() {
+  using B = EpisodeBin;
+  static const ParamTable<B> table = [] {
+    ParamTable<B> t;
+    t.number("geodesic_min", &B::geodesic_min, 0.0, kInf, "m", "geodesic distance, inclusive",
+             false, true)
+        .number("geodesic_max", &B::geodesic_max, 0.0, kInf, "m",
+                "geodesic distance, inclusive; above geodesic_min", false, true)
+        .optional_number("min_ratio", &B::min_ratio, 1.0, kInf, "",
+                         "geodesic / euclidean must be above this (never below 1); null: no rule")
+        .boolean("stop_must_fail", &B::stop_must_fail, "STOP as the first action must not succeed");
+    return t;
+  }();
+  return table;
+}
+
+namespace {
+
+EpisodeBin read_bin(const json& j, const std::string& source, const std::string& prefix) {
+  const ParamTable<EpisodeBin>& table = episode_bin_params();
+  json scalars = table_part(table, j, source, prefix, {"name", "description", "group"}, false);
+  if (scalars.contains("stop_must_fail") && scalars["stop_must_fail"].is_null())
+    scalars.erase("stop_must_fail");  // null: the default
+  for (const ParamInfo& p : table.describe())
+    if ((p.key == "geodesic_min" || p.key == "geodesic_max") && !scalars.contains(p.key))
+      fail(source, prefix + p.key, "missing", "a number in " + p.range);
+  EpisodeBin bin;
+  bin.name = read_string(j, "name", source, prefix + "name", "", true, "a non-empty folder name");
+  bin.group = read_string(j, "group", source, prefix + "group", bin.group, false, "a group name");
+  table.read(scalars, source, prefix, bin);
+  return bin;
 }
 
 }  // namespace
@@ -24,106 +137,68 @@ EpisodeSpec EpisodeSpec::from_json_file(const fs::path& path) {
 }
 
 EpisodeSpec EpisodeSpec::from_json(const json& j, const std::string& source) {
-  JsonField root(j, source);
-  reject_unknown_keys(
-      root, {"format", "description", "task", "agent", "classes", "episodes_per_class",
-             "success_distance", "same_floor_max_dy", "min_island_radius", "max_retries",
-             "episodes_per_set", "starts_per_goal", "max_goal_retries", "view_points", "bins"});
+  const json scalars =
+      table_part(episode_spec_params(), j, source, "",
+                 {"format", "description", "agent", "classes", "view_points", "bins"}, true);
+  if (j.contains("format")) params_detail::read_choice(j["format"], source, "format", {kFormat});
   EpisodeSpec s;
-  if (root.has("format") && root["format"].as_string() != "beyond-episode-spec/1")
-    root["format"].fail("unsupported format (expected beyond-episode-spec/1)");
-  s.task = root.get_or<std::string>("task", s.task);
-  s.agent = root.get_or<std::string>("agent", s.agent);
-  if (root.has("classes") || s.task == "objectnav") {  // PointNav specs may leave them out
-    const JsonField classes = root["classes"];
-    if (!classes.value().is_array()) classes.fail("expected an array of class names");
-    for (size_t i = 0; i < classes.size(); ++i) s.classes.push_back(classes[i].as_string());
+  episode_spec_params().read(scalars, source, "", s);
+  s.agent = read_string(j, "agent", source, "agent", s.agent, false, "a body preset name");
+  if (j.contains("classes") || s.task == "objectnav") {  // PointNav specs may leave them out
+    const std::string expected = "an array of class names";
+    if (!j.contains("classes")) fail(source, "classes", "missing", expected);
+    const json& classes = j["classes"];
+    if (!classes.is_array()) fail(source, "classes", shown(classes) + " is not an array", expected);
+    for (size_t i = 0; i < classes.size(); ++i) {
+      if (!classes[i].is_string())
+        fail(source, "classes[" + std::to_string(i) + "]", shown(classes[i]) + " is not a string",
+             "a class name");
+      s.classes.push_back(classes[i].get<std::string>());
+    }
   }
-  s.episodes_per_class = root.get_or<int>("episodes_per_class", s.episodes_per_class);
-  s.success_distance = root.get_or<double>("success_distance", s.success_distance);
-  s.same_floor_max_dy = root.get_or<double>("same_floor_max_dy", s.same_floor_max_dy);
-  s.min_island_radius = root.get_or<double>("min_island_radius", s.min_island_radius);
-  s.max_retries = root.get_or<int>("max_retries", s.max_retries);
-  s.episodes_per_set = root.get_or<int>("episodes_per_set", s.episodes_per_set);
-  s.starts_per_goal = root.get_or<int>("starts_per_goal", s.starts_per_goal);
-  s.max_goal_retries = root.get_or<int>("max_goal_retries", s.max_goal_retries);
-  if (root.has("view_points")) {
-    const JsonField v = root["view_points"];
-    reject_unknown_keys(v, {"grid", "max_distance", "visibility_samples", "min_iou"});
-    s.view_points.grid = v.get_or<double>("grid", s.view_points.grid);
-    s.view_points.max_distance = v.get_or<double>("max_distance", s.view_points.max_distance);
-    s.view_points.visibility_samples =
-        v.get_or<int>("visibility_samples", s.view_points.visibility_samples);
-    s.view_points.min_iou = v.get_or<double>("min_iou", s.view_points.min_iou);
-  }
-  const JsonField bins = root["bins"];
-  if (!bins.value().is_array()) bins.fail("expected an array of bins");
-  for (size_t i = 0; i < bins.size(); ++i) {
-    const JsonField b = bins[i];
-    reject_unknown_keys(b, {"name", "description", "geodesic_min", "geodesic_max", "min_ratio",
-                            "stop_must_fail", "group"});
-    EpisodeBin bin;
-    bin.name = b["name"].as_string();
-    bin.geodesic_min = b["geodesic_min"].as_double();
-    bin.geodesic_max = b["geodesic_max"].as_double();
-    if (b.has("min_ratio") && !b.value()["min_ratio"].is_null())
-      bin.min_ratio = b["min_ratio"].as_double();
-    bin.stop_must_fail = b.get_or<bool>("stop_must_fail", false);
-    bin.group = b.get_or<std::string>("group", bin.group);
-    s.bins.push_back(bin);
-  }
+  if (j.contains("view_points"))
+    view_point_spec_params().read(
+        table_part(view_point_spec_params(), j["view_points"], source, "view_points.", {}, true),
+        source, "view_points.", s.view_points);
+  if (!j.contains("bins")) fail(source, "bins", "missing", "an array of bins");
+  const json& bins = j["bins"];
+  if (!bins.is_array()) fail(source, "bins", shown(bins) + " is not an array", "an array of bins");
+  for (size_t i = 0; i < bins.size(); ++i)
+    s.bins.push_back(read_bin(bins[i], source, "bins[" + std::to_string(i) + "]."));
   s.validate(source);
   return s;
 }
 
 void EpisodeSpec::validate(const std::string& source) const {
-  if (task != "objectnav" && task != "pointnav")
-    throw InputError(source, "task", "must be \"objectnav\" or \"pointnav\", not \"" + task + "\"");
-  if (classes.empty() && task == "objectnav") throw InputError(source, "classes", "is empty");
+  episode_spec_params().validate(*this, source, "");
+  view_point_spec_params().validate(view_points, source, "view_points.");
+  if (classes.empty() && task == "objectnav")
+    fail(source, "classes", "[] is empty", "at least one class name for task objectnav");
   for (size_t i = 0; i < classes.size(); ++i)
     for (size_t k = 0; k < i; ++k)
       if (classes[i] == classes[k])
-        throw InputError(source, "classes[" + std::to_string(i) + "]",
-                         "duplicate class \"" + classes[i] + "\"");
-  if (episodes_per_class < 1 || episodes_per_class > 1000000)
-    throw InputError(source, "episodes_per_class", "must be in [1, 1000000]");
-  if (!(success_distance > 0)) throw InputError(source, "success_distance", "must be > 0");
-  if (!(same_floor_max_dy > 0)) throw InputError(source, "same_floor_max_dy", "must be > 0");
-  if (!(min_island_radius >= 0)) throw InputError(source, "min_island_radius", "must be >= 0");
-  if (max_retries < 1) throw InputError(source, "max_retries", "must be >= 1");
-  if (episodes_per_set < 0 || episodes_per_set > 100000000)
-    throw InputError(source, "episodes_per_set", "must be in [0, 100000000] (0 = derived)");
-  if (starts_per_goal < 1 || starts_per_goal > 100000)
-    throw InputError(source, "starts_per_goal", "must be in [1, 100000]");
-  if (max_goal_retries < 1) throw InputError(source, "max_goal_retries", "must be >= 1");
-  if (!(view_points.grid >= 0.01 && view_points.grid <= 1.0))
-    throw InputError(source, "view_points.grid", "must be in [0.01, 1] m");
-  if (!(view_points.max_distance > 0))
-    throw InputError(source, "view_points.max_distance", "must be > 0");
-  if (view_points.visibility_samples < 1)
-    throw InputError(source, "view_points.visibility_samples", "must be >= 1");
-  if (!(view_points.min_iou >= 0 && view_points.min_iou < 1))
-    throw InputError(source, "view_points.min_iou", "must be in [0, 1)");
-  if (bins.empty()) throw InputError(source, "bins", "is empty");
+        fail(source, "classes[" + std::to_string(i) + "]", shown(classes[i]) + " is a duplicate",
+             "distinct class names");
+  if (bins.empty()) fail(source, "bins", "[] is empty", "at least one bin");
   for (size_t i = 0; i < bins.size(); ++i) {
     const EpisodeBin& b = bins[i];
     const std::string f = "bins[" + std::to_string(i) + "]";
     if (b.name.empty() || b.name.find_first_of("/\\ ") != std::string::npos)
-      throw InputError(source, f + ".name", "must be a non-empty folder name");
-    if (!(b.geodesic_min >= 0)) throw InputError(source, f + ".geodesic_min", "must be >= 0");
+      fail(source, f + ".name", shown(b.name) + " is not a folder name",
+           "a non-empty name without '/', '\\' or spaces");
+    episode_bin_params().validate(b, source, f + ".");
     if (!(b.geodesic_max > b.geodesic_min))
-      throw InputError(source, f, "is empty: geodesic_max must be greater than geodesic_min");
-    if (b.min_ratio && !(*b.min_ratio >= 1.0))
-      throw InputError(source, f + ".min_ratio",
-                       "must be >= 1 (geodesic is never shorter than euclidean)");
+      fail(source, f,
+           "[" + fmt_number(b.geodesic_min) + ", " + fmt_number(b.geodesic_max) + "] is empty",
+           "geodesic_max greater than geodesic_min");
     for (size_t k = 0; k < i; ++k) {
       const EpisodeBin& o = bins[k];
       if (o.name == b.name)
-        throw InputError(source, f + ".name", "duplicate bin name \"" + b.name + "\"");
+        fail(source, f + ".name", shown(b.name) + " is a duplicate", "distinct bin names");
       if (o.group == b.group && b.geodesic_min < o.geodesic_max && o.geodesic_min < b.geodesic_max)
-        throw InputError(source, f,
-                         "overlaps bin \"" + o.name + "\" of group \"" + b.group +
-                             "\" (put deliberately overlapping sets in different groups)");
+        fail(source, f, "overlaps bin " + shown(o.name) + " of group " + shown(b.group),
+             "bins of one group to be disjoint; put deliberately overlapping sets in different "
+             "groups");
     }
   }
 }
@@ -136,34 +211,20 @@ int EpisodeSpec::pointnav_episodes_per_set() const {
 }
 
 json EpisodeSpec::to_json() const {
+  json j = episode_spec_params().to_json(*this);
+  j["format"] = kFormat;
+  j["agent"] = agent;
+  j["classes"] = classes;
+  j["view_points"] = view_point_spec_params().to_json(view_points);
   json jb = json::array();
-  for (const auto& b : bins) {
-    json x = {{"name", b.name},
-              {"geodesic_min", b.geodesic_min},
-              {"geodesic_max", b.geodesic_max},
-              {"min_ratio", b.min_ratio ? json(*b.min_ratio) : json(nullptr)},
-              {"stop_must_fail", b.stop_must_fail},
-              {"group", b.group}};
+  for (const EpisodeBin& b : bins) {
+    json x = episode_bin_params().to_json(b);
+    x["name"] = b.name;
+    x["group"] = b.group;
     jb.push_back(x);
   }
-  return {{"format", "beyond-episode-spec/1"},
-          {"task", task},
-          {"agent", agent},
-          {"classes", classes},
-          {"episodes_per_class", episodes_per_class},
-          {"success_distance", success_distance},
-          {"same_floor_max_dy", same_floor_max_dy},
-          {"min_island_radius", min_island_radius},
-          {"max_retries", max_retries},
-          {"episodes_per_set", episodes_per_set},
-          {"starts_per_goal", starts_per_goal},
-          {"max_goal_retries", max_goal_retries},
-          {"view_points",
-           {{"grid", view_points.grid},
-            {"max_distance", view_points.max_distance},
-            {"visibility_samples", view_points.visibility_samples},
-            {"min_iou", view_points.min_iou}}},
-          {"bins", jb}};
+  j["bins"] = jb;
+  return j;
 }
 
 }  // namespace beyond

@@ -1,5 +1,4 @@
 #include <beyond/core/error.hpp>
-#include <beyond/core/json_util.hpp>
 #include <beyond/nav/agent.hpp>
 
 #include <algorithm>
@@ -31,9 +30,43 @@ const std::vector<AgentSpec>& presets() {
   return p;
 }
 
-const char* const kKeys[] = {"name", "radius", "height", "max_climb", "max_slope", "sensor_height"};
+/// The table's part of object `j`: the keys the table reads. The `extra` keys are left to the
+/// caller; any other key is an unknown parameter.
+template <class T>
+json table_part(const ParamTable<T>& table, const json& j, const std::string& source,
+                const std::vector<std::string>& extra) {
+  std::vector<std::string> valid;
+  for (const ParamInfo& p : table.describe()) valid.push_back(p.key);
+  valid.insert(valid.end(), extra.begin(), extra.end());
+  if (!j.is_object())
+    params_detail::fail(source, "", params_detail::shown(j) + " is not an object",
+                        "an object with keys " + params_detail::one_of(valid));
+  json part = json::object();
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (table.has(it.key()))
+      part[it.key()] = *it;
+    else if (std::find(extra.begin(), extra.end(), it.key()) == extra.end())
+      params_detail::fail(source, it.key(), "unknown parameter", params_detail::one_of(valid));
+  }
+  return part;
+}
 
 }  // namespace
+
+const ParamTable<AgentSpec>& agent_spec_params() {
+  using A = AgentSpec;
+  static const ParamTable<A> table = [] {
+    ParamTable<A> t;
+    t.number("radius", &A::radius, 0.0, 5.0, "m", "body cylinder radius")
+        .number("height", &A::height, 0.01, 10.0, "m", "body cylinder height")
+        .number("max_climb", &A::max_climb, 0.0, 5.0, "m", "max step height")
+        .number("max_slope", &A::max_slope, 0.0, 90.0, "deg", "max walkable slope", false, true)
+        .number("sensor_height", &A::sensor_height, 0.0, 10.0, "m",
+                "camera height above the floor");
+    return t;
+  }();
+  return table;
+}
 
 NavMeshSettings AgentSpec::navmesh_settings() const {
   NavMeshSettings s;
@@ -45,19 +78,8 @@ NavMeshSettings AgentSpec::navmesh_settings() const {
 }
 
 void AgentSpec::validate(const std::string& source) const {
-  auto check = [&](const char* key, double v, double lo, double hi, bool hi_open) {
-    const bool in = v >= lo && (hi_open ? v < hi : v <= hi);
-    if (!in)
-      throw InputError(source, key,
-                       "must be in [" + json(lo).dump() + ", " + json(hi).dump() +
-                           (hi_open ? ")" : "]") + ", got " + json(v).dump());
-  };
-  if (name.empty()) throw InputError(source, "name", "must not be empty");
-  check("radius", radius, 0.0, 5.0, false);
-  check("height", height, 0.01, 10.0, false);
-  check("max_climb", max_climb, 0.0, 5.0, false);
-  check("max_slope", max_slope, 0.0, 90.0, true);
-  check("sensor_height", sensor_height, 0.0, 10.0, false);
+  if (name.empty()) params_detail::fail(source, "name", "\"\" is empty", "a non-empty string");
+  agent_spec_params().validate(*this, source, "");
 }
 
 bool AgentSpec::operator==(const AgentSpec& o) const {
@@ -80,30 +102,21 @@ AgentSpec agent_preset(const std::string& name) {
 }
 
 json to_json(const AgentSpec& a) {
-  return json{{"name", a.name},           {"radius", a.radius},
-              {"height", a.height},       {"max_climb", a.max_climb},
-              {"max_slope", a.max_slope}, {"sensor_height", a.sensor_height}};
+  json j = agent_spec_params().to_json(a);
+  j["name"] = a.name;
+  return j;
 }
 
 AgentSpec agent_spec_from_json(const json& j, const std::string& source) {
-  JsonField root(j, source);
-  if (!j.is_object()) root.fail("agent spec must be an object");
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (std::find(std::begin(kKeys), std::end(kKeys), it.key()) == std::end(kKeys))
-      throw InputError(source, it.key(),
-                       "unknown agent key (valid: name, radius, height, max_climb, max_slope, "
-                       "sensor_height)");
+  const json scalars = table_part(agent_spec_params(), j, source, {"name"});
   AgentSpec a;
-  // Present keys must hold a value: null (how NaN is written) is an error, not "use default".
-  auto num = [&](const char* key, double& out) {
-    if (root.has(key)) out = root[key].as_double();
-  };
-  if (root.has("name")) a.name = root["name"].as_string();
-  num("radius", a.radius);
-  num("height", a.height);
-  num("max_climb", a.max_climb);
-  num("max_slope", a.max_slope);
-  num("sensor_height", a.sensor_height);
+  if (j.contains("name")) {
+    if (!j["name"].is_string())
+      params_detail::fail(source, "name", params_detail::shown(j["name"]) + " is not a string",
+                          "a non-empty string");
+    a.name = j["name"].get<std::string>();
+  }
+  agent_spec_params().read(scalars, source, "", a);
   a.validate(source);
   return a;
 }

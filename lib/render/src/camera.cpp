@@ -1,5 +1,4 @@
 #include <beyond/core/error.hpp>
-#include <beyond/core/json_util.hpp>
 #include <beyond/render/camera.hpp>
 
 #include <algorithm>
@@ -14,18 +13,7 @@ double deg2rad(double d) {
   return d * kPi / 180.0;
 }
 
-std::string range_text(double lo, double hi, bool lo_open) {
-  return std::string(lo_open ? "(" : "[") + json(lo).dump() + ", " + json(hi).dump() + "]";
-}
-
-void check_range(const std::string& source, const std::string& field, double v, double lo,
-                 double hi, bool lo_open = false) {
-  // Written so that NaN fails.
-  const bool in = (lo_open ? v > lo : v >= lo) && v <= hi;
-  if (!in)
-    throw InputError(source, field,
-                     "must be in " + range_text(lo, hi, lo_open) + ", got " + json(v).dump());
-}
+constexpr double kMaxDepth = 1000.0;  ///< upper end of the depth clip ranges (m)
 
 SensorSpec make_preset(const char* name, int w, int h, double hfov, std::optional<double> vfov,
                        double sensor_height, double min_d, double max_d, bool normalize) {
@@ -55,33 +43,83 @@ const std::vector<SensorSpec>& presets() {
   return p;
 }
 
-const char* const kSensorKeys[] = {
-    "name",      "width",     "height",          "hfov_deg",    "vfov_deg", "sensor_height",
-    "min_depth", "max_depth", "normalize_depth", "rgb_shading", "proximity"};
-const char* const kProximityKeys[] = {"rays", "fov_deg", "height", "max_range"};
+/// The table's part of object `j`: the keys the table reads. The `extra` keys are left to the
+/// caller; any other key is an unknown parameter.
+template <class T>
+json table_part(const ParamTable<T>& table, const json& j, const std::string& source,
+                const std::vector<std::string>& extra) {
+  std::vector<std::string> valid;
+  for (const ParamInfo& p : table.describe()) valid.push_back(p.key);
+  valid.insert(valid.end(), extra.begin(), extra.end());
+  if (!j.is_object())
+    params_detail::fail(source, "", params_detail::shown(j) + " is not an object",
+                        "an object with keys " + params_detail::one_of(valid));
+  json part = json::object();
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (table.has(it.key()))
+      part[it.key()] = *it;
+    else if (std::find(extra.begin(), extra.end(), it.key()) == extra.end())
+      params_detail::fail(source, it.key(), "unknown parameter", params_detail::one_of(valid));
+  }
+  return part;
+}
 
-template <size_t N>
-void reject_unknown(const json& j, const char* const (&keys)[N], const std::string& source,
-                    const std::string& prefix, const char* what) {
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (std::find(std::begin(keys), std::end(keys), it.key()) == std::end(keys)) {
-      std::string valid;
-      for (const char* k : keys) valid += (valid.empty() ? "" : ", ") + std::string(k);
-      throw InputError(source, prefix + it.key(),
-                       std::string("unknown ") + what + " key (valid: " + valid + ")");
-    }
+/// The largest image height whose square-pixel vertical field of view stays within 170 degrees,
+/// computed as tan_half_vfov() does.
+int max_square_pixel_height(const SensorSpec& s) {
+  const double limit = std::tan(deg2rad(85.0));
+  auto fits = [&](int h) {
+    return s.tan_half_hfov() * static_cast<double>(h) / static_cast<double>(s.width) <= limit;
+  };
+  int h = static_cast<int>(
+      std::min(8192.0, std::floor(limit * static_cast<double>(s.width) / s.tan_half_hfov())));
+  while (h > 0 && !fits(h)) --h;
+  while (h < 8192 && fits(h + 1)) ++h;
+  return h;
 }
 
 }  // namespace
 
+const ParamTable<ProximitySpec>& proximity_spec_params() {
+  using P = ProximitySpec;
+  static const ParamTable<P> table = [] {
+    ParamTable<P> t;
+    t.integer("rays", &P::rays, 1, 4096, "", "rays in the fan (1 = straight ahead only)")
+        .number("fov_deg", &P::fov_deg, 0.0, 360.0, "deg",
+                "angle the fan spans, centred on the heading")
+        .number("height", &P::height, 0.0, 10.0, "m", "height of the fan above the agent's base")
+        .number("max_range", &P::max_range, 0.0, kMaxDepth, "m",
+                "readings are clipped to this; nothing within it reads max_range", true);
+    return t;
+  }();
+  return table;
+}
+
+const ParamTable<SensorSpec>& sensor_spec_params() {
+  using S = SensorSpec;
+  static const ParamTable<S> table = [] {
+    ParamTable<S> t;
+    t.integer("width", &S::width, 1, 8192, "px", "image width")
+        .integer("height", &S::height, 1, 8192, "px", "image height")
+        .number("hfov_deg", &S::hfov_deg, 0.0, 170.0, "deg", "horizontal field of view", true)
+        .optional_number("vfov_deg", &S::vfov_deg, 0.0, 170.0, "deg",
+                         "vertical field of view; null: square pixels", true)
+        .number("sensor_height", &S::sensor_height, 0.0, 10.0, "m",
+                "camera height above the agent's base")
+        .number("min_depth", &S::min_depth, 0.0, kMaxDepth, "m", "depth clip, near")
+        .number("max_depth", &S::max_depth, 0.0, kMaxDepth, "m",
+                "depth clip, far (above min_depth)", true)
+        .boolean("normalize_depth", &S::normalize_depth, "depth in [0, 1] instead of metres")
+        .boolean("rgb_shading", &S::rgb_shading, "RGB: head-light shading instead of flat colour");
+    return t;
+  }();
+  return table;
+}
+
 // --- ProximitySpec ------------------------------------------------------------------------------
 
 void ProximitySpec::validate(const std::string& source) const {
-  if (rays < 1 || rays > 4096)
-    throw InputError(source, "proximity.rays", "must be in [1, 4096], got " + std::to_string(rays));
-  check_range(source, "proximity.fov_deg", fov_deg, 0.0, 360.0);
-  check_range(source, "proximity.height", height, 0.0, 10.0);
-  check_range(source, "proximity.max_range", max_range, 0.0, 1000.0, true);
+  proximity_spec_params().validate(*this, source, "proximity.");
 }
 
 bool ProximitySpec::operator==(const ProximitySpec& o) const {
@@ -100,25 +138,20 @@ double SensorSpec::tan_half_vfov() const {
 }
 
 void SensorSpec::validate(const std::string& source) const {
-  if (name.empty()) throw InputError(source, "name", "must not be empty");
-  if (width < 1 || width > 8192)
-    throw InputError(source, "width", "must be in [1, 8192], got " + std::to_string(width));
-  if (height < 1 || height > 8192)
-    throw InputError(source, "height", "must be in [1, 8192], got " + std::to_string(height));
-  check_range(source, "hfov_deg", hfov_deg, 0.0, 170.0, true);
-  if (vfov_deg) check_range(source, "vfov_deg", *vfov_deg, 0.0, 170.0, true);
+  using params_detail::fail;
+  using params_detail::fmt_number;
+  if (name.empty()) fail(source, "name", "\"\" is empty", "a non-empty string");
+  sensor_spec_params().validate(*this, source, "");
   // A square-pixel vfov can pass 170 degrees for tall images; keep it finite and below 180.
   const double tv = tan_half_vfov();
   if (!(tv > 0.0) || !std::isfinite(tv) || tv > std::tan(deg2rad(85.0)))
-    throw InputError(source, "height",
-                     "the square-pixel vertical field of view exceeds 170 degrees; set vfov_deg");
-  check_range(source, "sensor_height", sensor_height, 0.0, 10.0);
-  check_range(source, "min_depth", min_depth, 0.0, 1000.0);
-  check_range(source, "max_depth", max_depth, 0.0, 1000.0, true);
+    fail(source, "height",
+         std::to_string(height) + " makes the square-pixel vertical field of view exceed 170 deg",
+         "vfov_deg set, or a height in [1, " + std::to_string(max_square_pixel_height(*this)) +
+             "] for width " + std::to_string(width) + " and hfov_deg " + fmt_number(hfov_deg));
   if (!(max_depth > min_depth))
-    throw InputError(source, "max_depth",
-                     "must be greater than min_depth (" + json(min_depth).dump() + "), got " +
-                         json(max_depth).dump());
+    fail(source, "max_depth", fmt_number(max_depth) + " is not above min_depth",
+         "a number in " + params_detail::interval(min_depth, kMaxDepth, true, false));
   proximity.validate(source);
 }
 
@@ -144,69 +177,24 @@ SensorSpec sensor_preset(const std::string& name) {
 }
 
 json to_json(const SensorSpec& s) {
-  json j{{"name", s.name},
-         {"width", s.width},
-         {"height", s.height},
-         {"hfov_deg", s.hfov_deg},
-         {"vfov_deg", s.vfov_deg ? json(*s.vfov_deg) : json(nullptr)},
-         {"sensor_height", s.sensor_height},
-         {"min_depth", s.min_depth},
-         {"max_depth", s.max_depth},
-         {"normalize_depth", s.normalize_depth},
-         {"rgb_shading", s.rgb_shading}};
-  j["proximity"] = json{{"rays", s.proximity.rays},
-                        {"fov_deg", s.proximity.fov_deg},
-                        {"height", s.proximity.height},
-                        {"max_range", s.proximity.max_range}};
+  json j = sensor_spec_params().to_json(s);
+  j["name"] = s.name;
+  j["proximity"] = proximity_spec_params().to_json(s.proximity);
   return j;
 }
 
 SensorSpec sensor_spec_from_json(const json& j, const std::string& source) {
-  JsonField root(j, source);
-  if (!j.is_object()) root.fail("sensor spec must be an object");
-  reject_unknown(j, kSensorKeys, source, "", "sensor");
+  const json scalars = table_part(sensor_spec_params(), j, source, {"name", "proximity"});
   SensorSpec s = sensor_preset("fast");
-  // Present keys must hold a value (null is how NaN is written), except vfov_deg: null = unset.
-  auto num = [&](const char* key, double& out) {
-    if (root.has(key)) out = root[key].as_double();
-  };
-  auto integer = [&](const char* key, int& out) {
-    if (!root.has(key)) return;
-    const int64_t v = root[key].as_int();
-    if (v < 1 || v > 8192)
-      throw InputError(source, key, "must be in [1, 8192], got " + std::to_string(v));
-    out = static_cast<int>(v);
-  };
-  if (root.has("name")) s.name = root["name"].as_string();
-  integer("width", s.width);
-  integer("height", s.height);
-  num("hfov_deg", s.hfov_deg);
-  if (root.has("vfov_deg")) {
-    if (j["vfov_deg"].is_null())
-      s.vfov_deg.reset();
-    else
-      s.vfov_deg = root["vfov_deg"].as_double();
+  if (j.contains("name")) {
+    if (!j["name"].is_string())
+      params_detail::fail(source, "name", params_detail::shown(j["name"]) + " is not a string",
+                          "a non-empty string");
+    s.name = j["name"].get<std::string>();
   }
-  num("sensor_height", s.sensor_height);
-  num("min_depth", s.min_depth);
-  num("max_depth", s.max_depth);
-  if (root.has("normalize_depth")) s.normalize_depth = root["normalize_depth"].as_bool();
-  if (root.has("rgb_shading")) s.rgb_shading = root["rgb_shading"].as_bool();
-  if (root.has("proximity")) {
-    const JsonField p = root["proximity"];
-    if (!p.value().is_object()) p.fail("must be an object");
-    reject_unknown(p.value(), kProximityKeys, source, "proximity.", "proximity");
-    if (p.has("rays")) {
-      const int64_t v = p["rays"].as_int();
-      if (v < 1 || v > 4096)
-        throw InputError(source, "proximity.rays",
-                         "must be in [1, 4096], got " + std::to_string(v));
-      s.proximity.rays = static_cast<int>(v);
-    }
-    if (p.has("fov_deg")) s.proximity.fov_deg = p["fov_deg"].as_double();
-    if (p.has("height")) s.proximity.height = p["height"].as_double();
-    if (p.has("max_range")) s.proximity.max_range = p["max_range"].as_double();
-  }
+  sensor_spec_params().read(scalars, source, "", s);
+  if (j.contains("proximity"))
+    proximity_spec_params().read(j["proximity"], source, "proximity.", s.proximity);
   s.validate(source);
   return s;
 }

@@ -1,10 +1,9 @@
 #include <beyond/core/error.hpp>
-#include <beyond/core/json_util.hpp>
 #include <beyond/task/simulator.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
+#include <limits>
 
 namespace beyond {
 
@@ -18,9 +17,6 @@ double deg2rad(double d) {
 
 const char* const kActionNames[kNumActions] = {"STOP",       "MOVE_FORWARD", "TURN_LEFT",
                                                "TURN_RIGHT", "LOOK_UP",      "LOOK_DOWN"};
-
-const char* const kSpecKeys[] = {"forward_step_size", "turn_angle", "tilt_angle", "max_tilt",
-                                 "allow_sliding"};
 
 }  // namespace
 
@@ -42,15 +38,26 @@ Action action_from_name(const std::string& name) {
                    "\" (valid: STOP, MOVE_FORWARD, TURN_LEFT, TURN_RIGHT, LOOK_UP, LOOK_DOWN)");
 }
 
+const ParamTable<ActionSpec>& action_spec_params() {
+  using A = ActionSpec;
+  static const ParamTable<A> table = [] {
+    const double inf = std::numeric_limits<double>::infinity();
+    ParamTable<A> t;
+    t.number("forward_step_size", &A::forward_step_size, 0.0, inf, "m", "MOVE_FORWARD distance",
+             true, true)
+        .number("turn_angle", &A::turn_angle, 0.0, 180.0, "deg", "TURN_LEFT / TURN_RIGHT angle",
+                true)
+        .number("tilt_angle", &A::tilt_angle, 0.0, 180.0, "deg", "LOOK_UP / LOOK_DOWN angle", true)
+        .number("max_tilt", &A::max_tilt, 0.0, 90.0, "deg",
+                "largest |tilt| (90 = straight up / down)")
+        .boolean("allow_sliding", &A::allow_sliding, "slide along navmesh boundaries");
+    return t;
+  }();
+  return table;
+}
+
 void ActionSpec::validate(const std::string& source) const {
-  if (!(std::isfinite(forward_step_size) && forward_step_size > 0.0))
-    throw InputError(source, "forward_step_size", "must be a finite number > 0 (m)");
-  if (!(std::isfinite(turn_angle) && turn_angle > 0.0 && turn_angle <= 180.0))
-    throw InputError(source, "turn_angle", "must be in (0, 180] (degrees)");
-  if (!(std::isfinite(tilt_angle) && tilt_angle > 0.0 && tilt_angle <= 180.0))
-    throw InputError(source, "tilt_angle", "must be in (0, 180] (degrees)");
-  if (!(std::isfinite(max_tilt) && max_tilt >= 0.0 && max_tilt <= 90.0))
-    throw InputError(source, "max_tilt", "must be in [0, 90] (degrees)");
+  action_spec_params().validate(*this, source, "");
 }
 
 bool ActionSpec::operator==(const ActionSpec& o) const {
@@ -59,32 +66,11 @@ bool ActionSpec::operator==(const ActionSpec& o) const {
 }
 
 json to_json(const ActionSpec& a) {
-  return {{"forward_step_size", a.forward_step_size},
-          {"turn_angle", a.turn_angle},
-          {"tilt_angle", a.tilt_angle},
-          {"max_tilt", a.max_tilt},
-          {"allow_sliding", a.allow_sliding}};
+  return action_spec_params().to_json(a);
 }
 
 ActionSpec action_spec_from_json(const json& j, const std::string& source) {
-  JsonField root(j, source);
-  if (!j.is_object()) root.fail("action spec must be an object");
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (std::find(std::begin(kSpecKeys), std::end(kSpecKeys), it.key()) == std::end(kSpecKeys))
-      throw InputError(source, it.key(),
-                       "unknown action spec key (valid: forward_step_size, turn_angle, "
-                       "tilt_angle, max_tilt, allow_sliding)");
-  ActionSpec a;
-  auto num = [&](const char* key, double& out) {
-    if (root.has(key)) out = root[key].as_double();
-  };
-  num("forward_step_size", a.forward_step_size);
-  num("turn_angle", a.turn_angle);
-  num("tilt_angle", a.tilt_angle);
-  num("max_tilt", a.max_tilt);
-  if (root.has("allow_sliding")) a.allow_sliding = root["allow_sliding"].as_bool();
-  a.validate(source);
-  return a;
+  return action_spec_params().parse(j, source, "");
 }
 
 Vec3d AgentState::forward() const {

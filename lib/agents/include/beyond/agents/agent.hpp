@@ -50,15 +50,36 @@ struct EpisodeInfo {
   std::vector<char> target_labels;
 };
 
+/// What an agent needs from the evaluator, declared before any episode runs.
+struct AgentNeeds {
+  SensorMask sensors = kSensorDepth | kSensorSemantic;  ///< the evaluator renders only these
+  bool privileged = false;  ///< act() reads obs.privileged (the preset must grant it)
+  /// The agent keeps state between the steps of an episode (reset() clears it); a stateless one
+  /// could be shared across episodes.
+  bool stateful = true;
+};
+
 class Agent {
  public:
+  static constexpr const char* kRole = "agent";  ///< its registry role (registry.hpp)
   virtual ~Agent();
   /// Starts an episode; `seed` is the episode's own seed (derive_seed of the run seed).
   virtual void reset(const EpisodeInfo& info, uint64_t seed) = 0;
   /// The next action for `obs`.
   virtual Action act(const Observation& obs) = 0;
-  /// True when act() needs obs.privileged.
-  virtual bool needs_privileged() const { return false; }
+  /// Its sensors, privileges and statefulness.
+  virtual AgentNeeds needs() const { return {}; }
+  /// needs().privileged.
+  bool needs_privileged() const { return needs().privileged; }
+};
+
+/// How often each query of a PrivilegedHandle was called (tests check which privileges a
+/// pipeline really uses).
+struct PrivilegedUsage {
+  int pose = 0, distance_to_goal = 0, distance_from = 0, simulate = 0, best_next_action = 0,
+      path_distance = 0, path = 0, is_navigable = 0, start = 0;
+  /// Calls that reveal the object goal: pose, distance_to_goal, distance_from, best_next_action.
+  int goal_queries() const { return pose + distance_to_goal + distance_from + best_next_action; }
 };
 
 /// Ground-truth queries on one running ObjectNav task (the only door to it an agent gets).
@@ -90,29 +111,42 @@ class PrivilegedHandle {
   bool is_navigable(const Vec3f& p) const;
   /// The true start state of the episode (to turn an EpisodicPose into world coordinates).
   const AgentState& start() const;
+  /// The calls made so far (the handle's own internal calls are not counted).
+  const PrivilegedUsage& usage() const { return usage_; }
 
  private:
+  AgentState step(const AgentState& s, Action action) const;
   const NavTask* task_;
+  mutable PrivilegedUsage usage_;
 };
 
-/// A pipeline preset: {"agent": name, "privileged": bool, "params": {...},
-/// "actuation": {"forward_sigma": .., "drift_sigma_deg": .., "turn_sigma_deg": ..}}.
+/// A pipeline preset (lib/agents/PRESETS.md): {"agent": module, "privileged": bool,
+/// "params": {...}, "actuation": {...}, "description": "..."}. "agent" names a registered agent
+/// module ("random", "forward-only", "oracle", "modular", ...) or a built-in preset to extend
+/// (its params are merged with these; "privileged" is never inherited: grant it explicitly).
 struct PipelinePreset {
-  std::string agent;        ///< "random", "forward-only" or "oracle"
+  std::string agent;        ///< the agent module
   bool privileged = false;  ///< grant the PrivilegedHandle
   json params = json::object();
   ActuationNoise actuation;  ///< evaluator-side motion noise (default none)
   std::string source;        ///< the name or the file it came from
+  std::string description;   ///< one line, from the preset
 };
 json to_json(const PipelinePreset& p);
-/// A preset name ("random", "forward-only", "oracle"; oracle gets privileged) or the path of a
-/// JSON preset file. Unknown keys, wrong types or an unknown agent throw InputError / UsageError.
+/// A built-in preset name (builtin_pipelines()) or the path of a JSON preset file. Unknown keys,
+/// wrong types or an unknown agent throw InputError / UsageError. Built-in presets are the JSON
+/// files of lib/agents/presets/, compiled in, and go through the same parser as a user's file.
 PipelinePreset resolve_pipeline(const std::string& name_or_file);
 PipelinePreset pipeline_from_json(const json& j, const std::string& source);
-/// The names make_agent knows, sorted.
+/// The built-in preset names, sorted.
+std::vector<std::string> builtin_pipelines();
+/// The registered agent modules, sorted.
 std::vector<std::string> agent_names();
 /// A new agent for `preset`. Throws UsageError when the agent needs the privileged handle and
-/// the preset does not grant it, InputError for unknown params.
+/// the preset does not grant it, InputError for bad params (naming "params.<key>...").
 std::unique_ptr<Agent> make_agent(const PipelinePreset& preset);
+/// What --describe prints: the preset, every module with its effective parameters (key, type,
+/// range, unit, value, doc) and the agent's needs.
+ordered_json describe_pipeline(const PipelinePreset& preset);
 
 }  // namespace beyond

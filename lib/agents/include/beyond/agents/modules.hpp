@@ -1,9 +1,11 @@
 #pragma once
-/// @file The perception and localisation modules of the modular pipelines (pipelines.hpp), and the
-/// per-module time accounting the benchmarks read.
+/// @file The registered modules of lib/agents whose behaviour tests and tools reach directly.
+/// Each is defined in its own source file (lib/agents/src/<role>_<name>.cpp) with its parameter
+/// table and its registration; lib/agents/PRESETS.md documents them for preset writers.
 ///
-/// Perception turns the evaluator's ground-truth Frame into what the pipeline believes it sees:
-///  - semantics "gt": Frame::category as rendered; "noisy": per frame and per visible object
+/// Perception ("perception" and "depth" roles) turns the evaluator's ground-truth Frame into what
+/// the pipeline believes it sees:
+///  - perception "gt": Frame::category as rendered; "noisy": per frame and per visible object
 ///    instance (a distinct Frame::object_id > 0 with a category), the instance is *missed* (its
 ///    pixels read -1) with probability miss_rate; otherwise it is *confused* (all its pixels get
 ///    one other label, uniform over the scene's other labels) with probability confusion_rate.
@@ -23,10 +25,10 @@
 ///    N(0, (sigma_per_rad * |r|)^2), so the error drifts like a random walk (std ~ sqrt(steps)).
 /// Every draw comes from the episode seed given to reset() (one Rng per module, derived with a
 /// label), so a run is reproducible.
-#include <beyond/agents/agent.hpp>
+#include <beyond/agents/roles.hpp>
 #include <beyond/core/rng.hpp>
+#include <beyond/mapping/projection.hpp>
 
-#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,94 +44,158 @@ struct SemanticNoise {
     return miss_rate > 0.0 || false_positive_rate > 0.0 || confusion_rate > 0.0;
   }
 };
+const ParamTable<SemanticNoise>& semantic_noise_table();
 
-/// Kinect-like depth noise.
-struct DepthNoise {
-  bool enabled = false;
-  double sigma_coeff = 0.0015;  ///< sigma = sigma_coeff * d^2 (m^-1; Kinect v1 ~ 1.5e-3), [0, 0.1]
-  double dropout = 0.0;         ///< per pixel probability of no return, [0, 1]
-};
-
-/// Odometry noise (see the file comment).
-struct OdometryNoise {
-  double sigma_per_m = 0.02;    ///< std of the translation error per metre moved, [0, 1]
-  double sigma_per_rad = 0.02;  ///< std of the rotation error per radian turned, [0, 1]
-};
-
-/// The perception module: returns the frame the pipeline maps (the input itself when noiseless).
-class Perception {
+/// Perception "noisy".
+class NoisySemantics : public SemanticPerception {
  public:
-  Perception(SemanticNoise semantic = {}, DepthNoise depth = {});
-  /// Starts an episode: seeds the noise, learns the label count (labels are [0, num_labels)).
-  void reset(uint64_t seed, int num_labels, const SensorSpec& sensor);
-  /// The perceived frame: `in` when noiseless, else a noisy copy kept inside (valid until the
-  /// next call).
-  const Frame& perceive(const Frame& in);
-  bool noisy() const { return semantic_.enabled() || depth_.enabled; }
+  explicit NoisySemantics(const SemanticNoise& noise = {}) : noise_(noise) {}
+  void reset(uint64_t seed, int num_labels) override;
+  bool modifies() const override { return noise_.enabled(); }
+  void apply(Frame& frame) override;
+  SensorMask sensors() const override { return kSensorSemantic; }
 
  private:
-  void add_semantic_noise(Frame& f);
-  void add_depth_noise(Frame& f);
-  SemanticNoise semantic_;
-  DepthNoise depth_;
-  SensorSpec sensor_;
+  SemanticNoise noise_;
   int num_labels_ = 0;
-  Rng semantic_rng_{0};
-  Rng depth_rng_{0};
-  Frame noisy_;
+  Rng rng_{0};
   std::vector<int32_t> ids_;
 };
 
-/// The localisation module.
-class Localisation {
+/// Kinect-like depth noise (depth "kinect").
+struct DepthNoise {
+  double sigma_coeff = 0.0015;  ///< sigma = sigma_coeff * d^2 (m^-1; Kinect v1 ~ 1.5e-3)
+  double dropout = 0.0;         ///< per pixel probability of no return
+};
+const ParamTable<DepthNoise>& depth_noise_table();
+
+class KinectDepth : public DepthPerception {
  public:
-  /// odometry = false: ground truth.
-  explicit Localisation(bool odometry = false, OdometryNoise noise = {});
-  void reset(uint64_t seed);
-  /// The pose estimate for this step from the true GPS+Compass reading.
-  EpisodicPose update(const EpisodicPose& truth);
-  bool odometry() const { return odometry_; }
+  explicit KinectDepth(const DepthNoise& noise = {}) : noise_(noise) {}
+  void reset(uint64_t seed, const SensorSpec& sensor) override;
+  bool modifies() const override { return true; }
+  void apply(Frame& frame) override;
 
  private:
-  bool odometry_;
+  DepthNoise noise_;
+  SensorSpec sensor_;
+  Rng rng_{0};
+};
+
+/// Odometry noise (localisation "odometry").
+struct OdometryNoise {
+  double sigma_per_m = 0.02;    ///< std of the translation error per metre moved
+  double sigma_per_rad = 0.02;  ///< std of the rotation error per radian turned
+};
+const ParamTable<OdometryNoise>& odometry_noise_table();
+
+class OdometryLocaliser : public Localiser {
+ public:
+  explicit OdometryLocaliser(const OdometryNoise& noise = {}) : noise_(noise) {}
+  void reset(uint64_t seed) override;
+  EpisodicPose update(const EpisodicPose& truth) override;
+
+ private:
   OdometryNoise noise_;
   Rng rng_{0};
   bool has_last_ = false;
   EpisodicPose last_truth_, estimate_;
 };
 
-/// Seconds spent per module since the last reset of the accounting (steady_clock).
-struct ModuleTimes {
-  double perception = 0.0;    ///< noise models
-  double localisation = 0.0;  ///< pose estimate
-  double mapping = 0.0;       ///< projection + map updates
-  double planning = 0.0;      ///< goal selection + navigation (distance fields, paths, follower)
-  long steps = 0;             ///< act() calls
-  double total() const { return perception + localisation + mapping + planning; }
+/// Localisation "gt".
+class TrueLocaliser : public Localiser {
+ public:
+  void reset(uint64_t) override {}
+  EpisodicPose update(const EpisodicPose& truth) override { return truth; }
 };
 
-/// Adds the time of its scope to one ModuleTimes field.
-class ScopedTimer {
+/// The map modules "semantic-occupancy" (the thesis' 32-channel semantic map and an occupancy
+/// map from one projection), "occupancy" (occupancy only) and "none".
+struct MapConfig {
+  int size = 512;              ///< cells per side
+  double resolution = 0.1;     ///< m per cell
+  double band_below = 0.75;    ///< semantic points kept down to camera height - band_below (m)
+  double band_above = 0.5;     ///< and up to camera height + band_above (m)
+  double agent_radius = 0.18;  ///< footprint and collision marking (m)
+  double agent_height = 0.88;  ///< points up to this height are obstacles (m)
+  bool semantic = true;        ///< keep the semantic map ("occupancy": false)
+};
+const ParamTable<MapConfig>& map_table();
+const ParamTable<MapConfig>& occupancy_map_table();
+
+class AgentMaps : public MapModule {
  public:
-  explicit ScopedTimer(double& acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
-  ~ScopedTimer() {
-    acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  }
-  ScopedTimer(const ScopedTimer&) = delete;
-  ScopedTimer& operator=(const ScopedTimer&) = delete;
+  explicit AgentMaps(const MapConfig& config);
+  void reset(const EpisodeInfo& info) override;
+  ForwardOutcome update(const Frame* frame, const MapPose& pose, Action last) override;
+  SensorMask sensors() const override;
+  OccupancyMap& occupancy() override { return occupancy_; }
+  const SemanticMap* semantic() const override { return semantic_.get(); }
+  const std::vector<Cell>& target_cells() const override { return target_cells_; }
+  const MapConfig& config() const { return config_; }
 
  private:
-  double& acc_;
-  std::chrono::steady_clock::time_point t0_;
+  MapConfig config_;
+  OccupancyMap occupancy_;
+  std::unique_ptr<SemanticMap> semantic_;
+  std::unique_ptr<DepthProjector> projector_;
+  double forward_step_ = 0.25;
+  LabelChannels label_channels_;
+  std::vector<int> target_channels_;
+  std::vector<Cell> target_cells_, scratch_;
+  PointCloud cloud_;
+  MapPose last_pose_;
+  bool has_last_ = false;
 };
 
-/// An agent that accounts its time per module (the modular pipelines); benchmarks dynamic_cast
-/// to it.
-class TimedAgent {
+/// Goal selector "nearest-target" (see PRESETS.md): the approach cell of the seen target nearest
+/// by fast marching, else a frontier; its STOP rule: within stop_distance of a target cell.
+struct NearestTargetConfig {
+  std::string frontier = "nearest";     ///< "nearest" or "largest" cluster
+  int min_frontier_size = 3;            ///< cells
+  double approach_distance = 0.6;       ///< approach point within this of a target cell (m)
+  double goal_clearance = 0.0;          ///< predicted cells keep this from obstacles (m)
+  std::optional<double> stop_distance;  ///< STOP within this map distance of a target (m)
+};
+const ParamTable<NearestTargetConfig>& nearest_target_table();
+
+class NearestTargetSelector : public GoalSelector {
  public:
-  virtual ~TimedAgent();
-  virtual const ModuleTimes& module_times() const = 0;
-  virtual void clear_module_times() = 0;
+  explicit NearestTargetSelector(const NearestTargetConfig& config) : config_(config) {}
+  void reset(const EpisodeInfo&) override {}
+  double clearance() const override { return config_.goal_clearance; }
+  GoalChoice select(StepContext& ctx) override;
+
+ private:
+  bool stop_rule(StepContext& ctx) const;
+  bool approach(StepContext& ctx, GoalChoice& out);
+  void frontier(StepContext& ctx, GoalChoice& out) const;
+  NearestTargetConfig config_;
+  Grid<uint8_t> mark_;  ///< approach cells of the current step (reused)
+};
+
+/// Navigation "oracle-follower" and the shared greedy follower (greedy_follower.hpp).
+struct FollowerConfig {
+  int depth = 3;            ///< actions searched ahead
+  double inflation = 0.18;  ///< inflation of the planning grid the goal selector uses (m)
+};
+const ParamTable<FollowerConfig>& follower_table();
+
+/// The thesis' recovery sequence: each next() returns the following behaviour, Abort for ever
+/// after the last; reset() starts over.
+class RecoveryBehaviours {
+ public:
+  enum class Kind { ClearFar, Rotate, ClearSurroundings, Abort };
+  /// ClearFar, Rotate, ClearSurroundings, Rotate, Abort.
+  static const std::vector<Kind>& sequence();
+  static const char* name(Kind k);  ///< "clear-far", "rotate", "clear-surroundings", "abort"
+  Kind next();
+  void reset() { level_ = 0; }
+  /// Behaviours run since the last reset().
+  int level() const { return level_; }
+
+ private:
+  int level_ = 0;
 };
 
 }  // namespace beyond

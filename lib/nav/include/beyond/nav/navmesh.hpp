@@ -9,6 +9,7 @@
 /// a mutex-protected pool inside the mesh. Results never depend on which query object ran them.
 #include <beyond/core/io.hpp>
 #include <beyond/core/math.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/nav/trimesh.hpp>
 #include <beyond/scene/scene.hpp>
@@ -43,7 +44,8 @@ struct NavMeshSettings {
 
   /// Restores Habitat's defaults (the values above).
   void set_defaults() { *this = NavMeshSettings{}; }
-  /// Throws InputError(source, field, ...) naming the first out-of-range field.
+  /// Throws InputError(source, field, ...) naming the first out-of-range field, in the format of
+  /// ParamTable; agent_height must also round up to at least 3 cell heights.
   void validate(const std::string& source = "navmesh settings") const;
   /// Stable 64-bit hash of the canonical JSON (sorted keys, round-trip numbers).
   uint64_t hash() const;
@@ -51,10 +53,15 @@ struct NavMeshSettings {
   bool operator!=(const NavMeshSettings& o) const { return !(*this == o); }
 };
 
-/// All fields, snake_case keys as habitat-sim's Python properties.
+/// The parameter table (keys, units, ranges, docs) of NavMeshSettings, declared once in
+/// navmesh_settings.cpp.
+const ParamTable<NavMeshSettings>& navmesh_settings_params();
+
+/// All fields, snake_case keys as habitat-sim's Python properties (sorted, as hash() reads them).
 json to_json(const NavMeshSettings& s);
 /// Reads a (possibly partial) object: missing keys keep Habitat's default; an unknown key, a
-/// wrong type or an out-of-range value throws InputError(source, field, ...).
+/// wrong type or an out-of-range value throws InputError(source, field, ...), e.g.
+/// `settings.json: verts_per_poly: 7 is out of range (expected an integer in [3, 6])`.
 NavMeshSettings navmesh_settings_from_json(const json& j, const std::string& source = "<json>");
 
 /// Habitat's snap search box: half extents (x, y, z) around the query point (m).

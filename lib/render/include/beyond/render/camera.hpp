@@ -8,6 +8,7 @@
 /// top of the image; its centre is at (col + 0.5, row + 0.5). Images are row-major.
 #include <beyond/core/io.hpp>
 #include <beyond/core/math.hpp>
+#include <beyond/core/params.hpp>
 
 #include <cstdint>
 #include <optional>
@@ -24,7 +25,8 @@ struct ProximitySpec {
   double height = 0.25;    ///< height of the fan above the agent's base (m)
   double max_range = 4.0;  ///< readings are clipped to this; nothing within it reads max_range (m)
 
-  /// Throws InputError(source, "proximity.<field>", ...) for the first out-of-range field.
+  /// Throws InputError(source, "proximity.<field>", ...) for the first out-of-range field, in
+  /// the format of ParamTable.
   void validate(const std::string& source = "sensor spec") const;
   bool operator==(const ProximitySpec& o) const;
   bool operator!=(const ProximitySpec& o) const { return !(*this == o); }
@@ -59,7 +61,9 @@ struct SensorSpec {
   /// tan(hfov / 2) and tan(vfov / 2) (the latter from vfov_deg or square pixels).
   double tan_half_hfov() const;
   double tan_half_vfov() const;
-  /// Throws InputError(source, field, ...) naming the first out-of-range field.
+  /// Throws InputError(source, field, ...) naming the first out-of-range field, in the format of
+  /// ParamTable: the ranges of the table, then name not empty, a square-pixel vfov within 170
+  /// degrees, max_depth > min_depth and the proximity fields.
   void validate(const std::string& source = "sensor spec") const;
   bool operator==(const SensorSpec& o) const;
   bool operator!=(const SensorSpec& o) const { return !(*this == o); }
@@ -77,10 +81,17 @@ std::vector<std::string> sensor_preset_names();
 /// The preset called `name`; throws UsageError listing the valid names.
 SensorSpec sensor_preset(const std::string& name);
 
+/// The parameter tables (keys, units, ranges, docs) of SensorSpec's scalar fields ("name" and
+/// "proximity" are read beside it) and of ProximitySpec, declared once in camera.cpp.
+const ParamTable<SensorSpec>& sensor_spec_params();
+const ParamTable<ProximitySpec>& proximity_spec_params();
+
+/// Every field; "vfov_deg" is null when unset.
 json to_json(const SensorSpec& s);
 /// Reads an object with the keys of SensorSpec ("vfov_deg" may be null or absent = unset;
 /// "proximity" an object with the keys of ProximitySpec). Missing keys keep the "fast" preset's
-/// value; unknown keys or bad values throw InputError(source, field, ...).
+/// value; unknown keys or bad values throw InputError(source, field, ...), e.g.
+/// `spec.json: hfov_deg: 180 is out of range (expected a number in (0, 170])`.
 SensorSpec sensor_spec_from_json(const json& j, const std::string& source = "<json>");
 
 /// Where the agent is and where its camera points.

@@ -17,6 +17,7 @@
 /// make one per worker. The NavMesh it was made from is shared read-only (copies share data).
 #include <beyond/core/io.hpp>
 #include <beyond/core/math.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/nav/navmesh.hpp>
 #include <beyond/render/camera.hpp>
@@ -47,7 +48,7 @@ Action action_from_name(const std::string& name);
 /// Step sizes of the discrete actions (habitat-lab's SIMULATOR.FORWARD_STEP_SIZE, TURN_ANGLE,
 /// TILT_ANGLE and ALLOW_SLIDING). Defaults: the ObjectNav challenge 2020 values.
 struct ActionSpec {
-  double forward_step_size = 0.25;  ///< MOVE_FORWARD distance (m), > 0
+  double forward_step_size = 0.25;  ///< MOVE_FORWARD distance (m), finite and > 0
   double turn_angle = 30.0;         ///< TURN_LEFT / TURN_RIGHT angle (degrees), (0, 180]
   double tilt_angle = 30.0;         ///< LOOK_UP / LOOK_DOWN angle (degrees), (0, 180]
   /// Largest |tilt| (degrees), [0, 90]. Habitat's look actions are unconstrained unless given a
@@ -56,16 +57,21 @@ struct ActionSpec {
   double max_tilt = 90.0;
   bool allow_sliding = false;  ///< slide along navmesh boundaries (challenge setting: off)
 
-  /// Throws InputError(source, field, ...) naming the first out-of-range field.
+  /// Throws InputError(source, field, ...) naming the first out-of-range field, in the format of
+  /// ParamTable.
   void validate(const std::string& source = "action spec") const;
   bool operator==(const ActionSpec& o) const;
   bool operator!=(const ActionSpec& o) const { return !(*this == o); }
 };
 
+/// The parameter table (keys, units, ranges, docs) of ActionSpec, declared once in simulator.cpp.
+const ParamTable<ActionSpec>& action_spec_params();
+
 /// Keys forward_step_size, turn_angle, tilt_angle, max_tilt, allow_sliding.
 json to_json(const ActionSpec& a);
 /// Reads a (possibly partial) object: missing keys keep the default; an unknown key, a wrong
-/// type, null or an out-of-range value throws InputError(source, field, ...).
+/// type, null or an out-of-range value throws InputError(source, field, ...), e.g.
+/// `task.json: actions: turn_angle: 190 is out of range (expected a number in (0, 180])`.
 ActionSpec action_spec_from_json(const json& j, const std::string& source = "<json>");
 
 /// Where the agent is.
