@@ -7,38 +7,23 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
 #include <sstream>
+
+#include "../common/cli.hpp"
 
 using namespace beyond;
 
 namespace {
 
-struct Outcome {
-  int rc;
-  std::string out, err;
-};
+using Outcome = test::CliResult;
 
 const fs::path& work() {
-  static const fs::path w = [] {
-    const fs::path p =
-        fs::temp_directory_path() / ("beyond_cli_eval_" + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
-  return w;
+  static const fs::path d = test::cli_work("beyond_cli_eval");
+  return d;
 }
 
 Outcome cli(const std::string& args) {
-  const fs::path& w = work();
-  const std::string cmd = std::string(BEYOND_BIN) + " " + args + " >" + (w / "out").string() +
-                          " 2>" + (w / "err").string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(w / "out"), read_file(w / "err")};
+  return test::run_beyond(args, work());
 }
 
 int lines(const std::string& s) {

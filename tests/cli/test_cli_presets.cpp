@@ -6,36 +6,21 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-#include <cstdlib>
+#include "../common/cli.hpp"
 
 using namespace beyond;
 
 namespace {
 
-struct CliResult {
-  int rc;
-  std::string out, err;
-};
+using test::CliResult;
 
 const fs::path& work() {
-  static const fs::path d = [] {
-    const fs::path p =
-        fs::temp_directory_path() / ("beyond_cli_presets_" + std::to_string(::getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = test::cli_work("beyond_cli_presets");
   return d;
 }
 
 CliResult run(const std::string& args) {
-  const fs::path& w = work();
-  const std::string cmd = std::string(BEYOND_BIN) + " " + args + " >" + (w / "out").string() +
-                          " 2>" + (w / "err").string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(w / "out"), read_file(w / "err")};
+  return test::run_beyond(args, work());
 }
 
 /// One generated house, made once.

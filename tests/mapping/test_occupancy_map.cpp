@@ -1,7 +1,9 @@
 // The occupancy map: free / obstacle / unknown on a rendered box scene, frontier cells and
 // clusters, collision marking, obstacle clearing, the blocked grid.
 #include <beyond/core/error.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/mapping/occupancy_map.hpp>
+#include <beyond/mapping/semantic_map.hpp>
 
 #include "test_map_helpers.hpp"
 
@@ -243,4 +245,40 @@ TEST(OccupancyMap, MinObstaclePointsAndValidation) {
 }
 
 }  // namespace
+}  // namespace beyond
+
+namespace beyond {
+
+TEST(OccupancyConfig, BadFieldsNameTheFieldAndTheRange) {
+  auto message = [](const auto& config) {
+    try {
+      config.validate("cfg");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  OccupancyConfig c;
+  EXPECT_EQ(message(c), "<no error>");
+  c.pixel_stride = 0;
+  EXPECT_EQ(message(c), "cfg: pixel_stride: 0 is out of range (expected an integer in [1, 64])");
+  c = OccupancyConfig{};
+  c.agent_height = 0.1;  // below the floor band
+  EXPECT_EQ(message(c),
+            "cfg: agent_height: 0.1 is not above floor_height (expected a number > floor_height "
+            "= 0.15)");
+  c = OccupancyConfig{};
+  c.grid.resolution = 0;
+  EXPECT_EQ(message(c), "cfg: grid.resolution: 0 is out of range (expected a number in (0, 1000])");
+  SemanticMapConfig s;
+  s.trail_channel = s.heading_channel;
+  EXPECT_EQ(message(s),
+            "cfg: trail_channel: 30 is the heading channel (expected a channel other than "
+            "heading_channel)");
+  // The table gives the JSON form for free.
+  const ordered_json j = occupancy_config_params().to_json(OccupancyConfig{});
+  EXPECT_EQ(j["agent_radius"], 0.18);
+  EXPECT_EQ(j["pixel_stride"], 1);
+}
+
 }  // namespace beyond

@@ -9,12 +9,6 @@ namespace beyond {
 
 namespace {
 
-struct NoParams {};
-const ParamTable<NoParams>& no_params() {
-  static const ParamTable<NoParams> t;
-  return t;
-}
-
 class RandomAgent : public Agent {
  public:
   explicit RandomAgent(const NoParams&) {}

@@ -11,12 +11,6 @@ Localiser::~Localiser() = default;
 
 namespace {
 
-struct NoParams {};
-const ParamTable<NoParams>& no_params() {
-  static const ParamTable<NoParams> t;
-  return t;
-}
-
 class TrueSemantics : public SemanticPerception {
  public:
   explicit TrueSemantics(const NoParams&) {}

@@ -155,12 +155,6 @@ class ThesisRecovery : public RecoveryModule {
   int collisions_ = 0;
 };
 
-struct NoParams {};
-const ParamTable<NoParams>& no_params() {
-  static const ParamTable<NoParams> t;
-  return t;
-}
-
 class NoRecovery : public RecoveryModule {
  public:
   explicit NoRecovery(const NoParams&) {}

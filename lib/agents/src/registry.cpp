@@ -29,6 +29,11 @@ ModuleValue parse_module_value(const json& v, const std::string& file, const std
   return m;
 }
 
+const ParamTable<NoParams>& no_params() {
+  static const ParamTable<NoParams> t;
+  return t;
+}
+
 void add_module_info(ModuleInfo info) {
   for (auto& i : infos())
     if (i.role == info.role && i.name == info.name) {

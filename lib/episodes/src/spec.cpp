@@ -16,30 +16,6 @@ using params_detail::fail;
 using params_detail::fmt_number;
 using params_detail::shown;
 
-/// The table's part of object `j` (at `prefix`, e.g. "bins[0]."): the keys the table reads. The
-/// `extra` keys are left to the caller; any other key is an unknown parameter. With
-/// `null_is_default`, a null value counts as absent (the spec's keys always read that way).
-template <class T>
-json table_part(const ParamTable<T>& table, const json& j, const std::string& source,
-                const std::string& prefix, const std::vector<std::string>& extra,
-                bool null_is_default) {
-  std::vector<std::string> valid;
-  for (const ParamInfo& p : table.describe()) valid.push_back(p.key);
-  valid.insert(valid.end(), extra.begin(), extra.end());
-  if (!j.is_object())
-    fail(source, prefix.empty() ? prefix : prefix.substr(0, prefix.size() - 1),
-         shown(j) + " is not an object", "an object with keys " + params_detail::one_of(valid));
-  json part = json::object();
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (table.has(it.key())) {
-      if (!(null_is_default && it->is_null())) part[it.key()] = *it;
-    } else if (std::find(extra.begin(), extra.end(), it.key()) == extra.end()) {
-      fail(source, prefix + it.key(), "unknown parameter", params_detail::one_of(valid));
-    }
-  }
-  return part;
-}
-
 /// j[key] as a string; absent or null keeps `fallback` unless `required`.
 std::string read_string(const json& j, const std::string& key, const std::string& source,
                         const std::string& field, const std::string& fallback, bool required,
@@ -117,7 +93,7 @@ namespace {
 
 EpisodeBin read_bin(const json& j, const std::string& source, const std::string& prefix) {
   const ParamTable<EpisodeBin>& table = episode_bin_params();
-  json scalars = table_part(table, j, source, prefix, {"name", "description", "group"}, false);
+  json scalars = table.table_part(j, source, prefix, {"name", "description", "group"}, false);
   if (scalars.contains("stop_must_fail") && scalars["stop_must_fail"].is_null())
     scalars.erase("stop_must_fail");  // null: the default
   for (const ParamInfo& p : table.describe())
@@ -137,9 +113,8 @@ EpisodeSpec EpisodeSpec::from_json_file(const fs::path& path) {
 }
 
 EpisodeSpec EpisodeSpec::from_json(const json& j, const std::string& source) {
-  const json scalars =
-      table_part(episode_spec_params(), j, source, "",
-                 {"format", "description", "agent", "classes", "view_points", "bins"}, true);
+  const json scalars = episode_spec_params().table_part(
+      j, source, "", {"format", "description", "agent", "classes", "view_points", "bins"}, true);
   if (j.contains("format")) params_detail::read_choice(j["format"], source, "format", {kFormat});
   EpisodeSpec s;
   episode_spec_params().read(scalars, source, "", s);
@@ -158,7 +133,7 @@ EpisodeSpec EpisodeSpec::from_json(const json& j, const std::string& source) {
   }
   if (j.contains("view_points"))
     view_point_spec_params().read(
-        table_part(view_point_spec_params(), j["view_points"], source, "view_points.", {}, true),
+        view_point_spec_params().table_part(j["view_points"], source, "view_points.", {}, true),
         source, "view_points.", s.view_points);
   if (!j.contains("bins")) fail(source, "bins", "missing", "an array of bins");
   const json& bins = j["bins"];

@@ -1,16 +1,21 @@
-#include <beyond/core/error.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/mapping/grid.hpp>
 
-#include <cmath>
 #include <string>
 
 namespace beyond {
 
+const ParamTable<GridGeometry>& grid_geometry_params() {
+  static const ParamTable<GridGeometry> t =
+      ParamTable<GridGeometry>()
+          .integer("size", &GridGeometry::size, 1, 16384, "cells", "cells per side")
+          .number("resolution", &GridGeometry::resolution, 0, 1e3, "m", "cell side",
+                  /*lo_open=*/true);
+  return t;
+}
+
 void GridGeometry::validate(const std::string& source) const {
-  if (size < 1 || size > 16384)
-    throw InputError(source, "size", "must be in [1, 16384], got " + std::to_string(size));
-  if (!(resolution > 0.0) || !std::isfinite(resolution))
-    throw InputError(source, "resolution", "must be a finite number > 0");
+  grid_geometry_params().validate(*this, source, "grid.");
 }
 
 }  // namespace beyond

@@ -1,4 +1,5 @@
 #include <beyond/core/error.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/mapping/occupancy_map.hpp>
 
 #include <algorithm>
@@ -12,26 +13,42 @@ constexpr uint8_t kUnknown = static_cast<uint8_t>(CellState::Unknown);
 constexpr uint8_t kFree = static_cast<uint8_t>(CellState::Free);
 constexpr uint8_t kObstacle = static_cast<uint8_t>(CellState::Obstacle);
 
-void require(bool ok, const std::string& source, const char* field, const char* msg) {
-  if (!ok) throw InputError(source, field, msg);
-}
 }  // namespace
 
+const ParamTable<OccupancyConfig>& occupancy_config_params() {
+  using C = OccupancyConfig;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const ParamTable<C> t =
+      ParamTable<C>()
+          .number("agent_radius", &C::agent_radius, 0, kInf, "m",
+                  "footprint, collision marking, radius_cells()", false, true)
+          .number("agent_height", &C::agent_height, 0, kInf, "m",
+                  "points up to this height above the floor are obstacles", true, true)
+          .number("floor_height", &C::floor_height, 0, kInf, "m",
+                  "points at or below this height are floor", false, true)
+          .boolean("mark_drops", &C::mark_drops, "points below -drop_height are obstacles")
+          .number("drop_height", &C::drop_height, 0, kInf, "m", "a floor drop", true, true)
+          .number("max_range", &C::max_range, 0, kInf, "m", "free space marked up to this range",
+                  true, true)
+          .integer("min_obstacle_points", &C::min_obstacle_points, 1, 65535, "points",
+                   "obstacle points per cell per frame to mark it")
+          .integer("pixel_stride", &C::pixel_stride, 1, 64, "pixels", "use every n-th pixel")
+          .boolean("frontier_8_connected", &C::frontier_8_connected,
+                   "frontier = free next to unknown, 8- (else 4-) neighbours")
+          .number("collision_depth", &C::collision_depth, 0, kInf, "m",
+                  "collision marking: cells this far ahead of the agent's radius", false, true)
+          .number("collision_half_width", &C::collision_half_width, 0, kInf, "m",
+                  "collision marking: half width across the heading", false, true);
+  return t;
+}
+
 void OccupancyConfig::validate(const std::string& source) const {
-  grid.validate(source + " grid");
-  auto fin = [](double v) { return std::isfinite(v); };
-  require(fin(agent_radius) && agent_radius >= 0, source, "agent_radius", "must be >= 0");
-  require(fin(floor_height) && floor_height >= 0, source, "floor_height", "must be >= 0");
-  require(fin(agent_height) && agent_height > floor_height, source, "agent_height",
-          "must be > floor_height");
-  require(fin(drop_height) && drop_height > 0, source, "drop_height", "must be > 0");
-  require(fin(max_range) && max_range > 0, source, "max_range", "must be > 0");
-  require(min_obstacle_points >= 1 && min_obstacle_points <= 65535, source, "min_obstacle_points",
-          "must be in [1, 65535]");
-  require(pixel_stride >= 1 && pixel_stride <= 64, source, "pixel_stride", "must be in [1, 64]");
-  require(fin(collision_depth) && collision_depth >= 0, source, "collision_depth", "must be >= 0");
-  require(fin(collision_half_width) && collision_half_width >= 0, source, "collision_half_width",
-          "must be >= 0");
+  grid.validate(source);
+  occupancy_config_params().validate(*this, source, "");
+  if (!(agent_height > floor_height))
+    params_detail::fail(source, "agent_height",
+                        params_detail::fmt_number(agent_height) + " is not above floor_height",
+                        "a number > floor_height = " + params_detail::fmt_number(floor_height));
 }
 
 OccupancyMap::OccupancyMap(OccupancyConfig config) : config_(std::move(config)) {

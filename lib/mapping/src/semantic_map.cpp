@@ -1,4 +1,5 @@
 #include <beyond/core/error.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/mapping/semantic_map.hpp>
 #include <beyond/task/simulator.hpp>
 
@@ -26,26 +27,52 @@ LabelChannels LabelChannels::from_names(const std::vector<std::string>& labels,
   return lc;
 }
 
+const ParamTable<SemanticMapConfig>& semantic_map_config_params() {
+  using C = SemanticMapConfig;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const ParamTable<C> t =
+      ParamTable<C>()
+          .integer("channels", &C::channels, 1, 1024, "", "total channels")
+          .integer("semantic_channels", &C::semantic_channels, 0, 1024, "",
+                   "channels [0, semantic_channels) are classes")
+          .integer("heading_channel", &C::heading_channel, -1, 1023, "", "-1 = none")
+          .integer("trail_channel", &C::trail_channel, -1, 1023, "", "-1 = none")
+          .number("min_depth", &C::min_depth, 0, kInf, "m", "points kept from this depth", false,
+                  true)
+          .number("max_depth", &C::max_depth, 0, kInf, "m", "points kept up to this depth", true,
+                  true)
+          .number("band_below", &C::band_below, 0, kInf, "m",
+                  "points kept down to camera height - band_below", false, true)
+          .number("band_above", &C::band_above, 0, kInf, "m",
+                  "points kept up to camera height + band_above", false, true)
+          .number("saturation", &C::saturation, 0, kInf, "", "summed confidence that reads 1", true,
+                  true);
+  return t;
+}
+
 void SemanticMapConfig::validate(const std::string& source) const {
-  grid.validate(source + " grid");
-  if (channels < 1 || channels > 1024) throw InputError(source, "channels", "must be in [1, 1024]");
-  if (semantic_channels < 0 || semantic_channels > channels)
-    throw InputError(source, "semantic_channels", "must be in [0, channels]");
+  using params_detail::fail;
+  using params_detail::fmt_number;
+  grid.validate(source);
+  semantic_map_config_params().validate(*this, source, "");
+  if (semantic_channels > channels)
+    fail(source, "semantic_channels", std::to_string(semantic_channels) + " exceeds channels",
+         "an integer in [0, channels = " + std::to_string(channels) + "]");
   for (auto [name, c] : {std::pair<const char*, int>{"heading_channel", heading_channel},
                          std::pair<const char*, int>{"trail_channel", trail_channel}})
     if (c != -1 && (c < semantic_channels || c >= channels))
-      throw InputError(source, name, "must be -1 or in [semantic_channels, channels)");
+      fail(source, name, std::to_string(c) + " is out of range",
+           "-1 or an integer in [semantic_channels, channels) = [" +
+               std::to_string(semantic_channels) + ", " + std::to_string(channels) + ")");
   if (heading_channel != -1 && heading_channel == trail_channel)
-    throw InputError(source, "trail_channel", "must differ from heading_channel");
+    fail(source, "trail_channel", std::to_string(trail_channel) + " is the heading channel",
+         "a channel other than heading_channel");
   if (static_cast<double>(grid.num_cells()) * channels >= 4294967295.0)
-    throw InputError(source, "channels", "size * size * channels must be below 2^32");
-  if (!(min_depth >= 0.0) || !(max_depth > min_depth) || !std::isfinite(max_depth))
-    throw InputError(source, "max_depth", "need 0 <= min_depth < max_depth (finite)");
-  if (!(band_below >= 0.0) || !(band_above >= 0.0) || !std::isfinite(band_below) ||
-      !std::isfinite(band_above))
-    throw InputError(source, "band_below", "height bands must be finite and >= 0");
-  if (!(saturation > 0.0) || !std::isfinite(saturation))
-    throw InputError(source, "saturation", "must be a finite number > 0");
+    fail(source, "channels", std::to_string(channels) + " is too many for the grid",
+         "size * size * channels below 2^32");
+  if (!(max_depth > min_depth))
+    fail(source, "max_depth", fmt_number(max_depth) + " is not above min_depth",
+         "a number > min_depth = " + fmt_number(min_depth));
 }
 
 SemanticMap::SemanticMap(SemanticMapConfig config) : config_(std::move(config)) {

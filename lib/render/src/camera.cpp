@@ -43,27 +43,6 @@ const std::vector<SensorSpec>& presets() {
   return p;
 }
 
-/// The table's part of object `j`: the keys the table reads. The `extra` keys are left to the
-/// caller; any other key is an unknown parameter.
-template <class T>
-json table_part(const ParamTable<T>& table, const json& j, const std::string& source,
-                const std::vector<std::string>& extra) {
-  std::vector<std::string> valid;
-  for (const ParamInfo& p : table.describe()) valid.push_back(p.key);
-  valid.insert(valid.end(), extra.begin(), extra.end());
-  if (!j.is_object())
-    params_detail::fail(source, "", params_detail::shown(j) + " is not an object",
-                        "an object with keys " + params_detail::one_of(valid));
-  json part = json::object();
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (table.has(it.key()))
-      part[it.key()] = *it;
-    else if (std::find(extra.begin(), extra.end(), it.key()) == extra.end())
-      params_detail::fail(source, it.key(), "unknown parameter", params_detail::one_of(valid));
-  }
-  return part;
-}
-
 /// The largest image height whose square-pixel vertical field of view stays within 170 degrees,
 /// computed as tan_half_vfov() does.
 int max_square_pixel_height(const SensorSpec& s) {
@@ -184,7 +163,7 @@ json to_json(const SensorSpec& s) {
 }
 
 SensorSpec sensor_spec_from_json(const json& j, const std::string& source) {
-  const json scalars = table_part(sensor_spec_params(), j, source, {"name", "proximity"});
+  const json scalars = sensor_spec_params().table_part(j, source, "", {"name", "proximity"});
   SensorSpec s = sensor_preset("fast");
   if (j.contains("name")) {
     if (!j["name"].is_string())

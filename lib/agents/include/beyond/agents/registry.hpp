@@ -90,6 +90,10 @@ class ModuleRegistry {
   std::map<std::string, Factory> factories_;
 };
 
+/// The config of a module without parameters, and its (empty) table.
+struct NoParams {};
+const ParamTable<NoParams>& no_params();
+
 /// Registers module `Impl` (constructed from a `Config` parsed by `table`, starting from
 /// `defaults`) under `name` in the registry of `Interface`.
 template <class Interface, class Impl, class Config>

@@ -10,6 +10,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/io.hpp>
 
+#include <algorithm>
 #include <functional>
 #include <optional>
 #include <string>
@@ -140,6 +141,28 @@ class ParamTable {
         params_detail::fail(file, prefix + it.key(), "unknown parameter", keys_text());
       row->read(*it, file, prefix + it.key(), out);
     }
+  }
+  /// The part of object `j` (at `prefix`, e.g. "bins[0].") that this table reads, for structs
+  /// with fields the table does not cover: the `extra` keys are left to the caller, any other
+  /// key is an unknown parameter. With `null_is_default`, a null value counts as absent.
+  json table_part(const json& j, const std::string& file, const std::string& prefix,
+                  const std::vector<std::string>& extra, bool null_is_default = false) const {
+    std::vector<std::string> valid;
+    for (const Row& r : rows_) valid.push_back(r.key);
+    valid.insert(valid.end(), extra.begin(), extra.end());
+    if (!j.is_object())
+      params_detail::fail(file, strip_dot(prefix), params_detail::shown(j) + " is not an object",
+                          "an object with keys " + params_detail::one_of(valid));
+    json part = json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (has(it.key())) {
+        if (!(null_is_default && it->is_null())) part[it.key()] = *it;
+      } else if (std::find(extra.begin(), extra.end(), it.key()) == extra.end()) {
+        params_detail::fail(file, prefix + it.key(), "unknown parameter",
+                            params_detail::one_of(valid));
+      }
+    }
+    return part;
   }
   /// `defaults` overridden by `j`.
   T parse(const json& j, const std::string& file, const std::string& prefix,

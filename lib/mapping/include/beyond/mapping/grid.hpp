@@ -30,6 +30,9 @@
 
 namespace beyond {
 
+template <class T>
+class ParamTable;
+
 /// The agent's pose in the map frame (see the file comment). y is the height of the agent's base
 /// (its floor) in the start frame, normally 0; the camera sits at y + SensorSpec::sensor_height.
 struct MapPose {
@@ -76,8 +79,11 @@ struct GridGeometry {
   }
   size_t num_cells() const { return static_cast<size_t>(size) * static_cast<size_t>(size); }
   /// Throws InputError(source, field, ...) for size < 1 or resolution <= 0 (or not finite).
+  /// Throws InputError(source, "grid.<field>", ...) for a field out of range.
   void validate(const std::string& source = "grid") const;
 };
+/// The parameter table of GridGeometry (core/params.hpp): ranges, units, to_json.
+const ParamTable<GridGeometry>& grid_geometry_params();
 
 /// A dense row-major grid of T (rows x cols). The planners take Grid<uint8_t> with nonzero =
 /// blocked, and write Grid<float> distance fields.

@@ -40,6 +40,9 @@
 
 namespace beyond {
 
+template <class T>
+class ParamTable;
+
 enum class CellState : uint8_t { Unknown = 0, Free = 1, Obstacle = 2 };
 
 struct OccupancyConfig {
@@ -64,6 +67,8 @@ struct OccupancyConfig {
   /// Throws InputError(source, field, ...) for the first out-of-range field.
   void validate(const std::string& source = "occupancy map") const;
 };
+/// The parameter table of OccupancyConfig (core/params.hpp): ranges, units, to_json.
+const ParamTable<OccupancyConfig>& occupancy_config_params();
 
 /// A connected set of frontier cells.
 struct FrontierCluster {

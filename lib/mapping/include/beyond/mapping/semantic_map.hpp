@@ -48,6 +48,9 @@
 
 namespace beyond {
 
+template <class T>
+class ParamTable;
+
 /// Per Frame::category label index: the map channel it feeds (-1 = none) and its confidence.
 struct LabelChannels {
   std::vector<int> channel;       ///< by label index; -1 = not mapped
@@ -85,6 +88,8 @@ struct SemanticMapConfig {
   /// Throws InputError(source, field, ...) for the first inconsistent field.
   void validate(const std::string& source = "semantic map") const;
 };
+/// The parameter table of SemanticMapConfig (core/params.hpp): ranges, units, to_json.
+const ParamTable<SemanticMapConfig>& semantic_map_config_params();
 
 class SemanticMap {
  public:
