@@ -1,6 +1,6 @@
 // End to end: frontier and beyond-oracle on a small generated house, Set 0 episodes, through
 // the evaluator (run_eval), with agent factories that check what each agent is given and uses.
-#include <beyond/agents/pipelines.hpp>
+#include <beyond/agents/modular_agent.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/episodes/generate.hpp>
 #include <beyond/eval/runner.hpp>
@@ -82,6 +82,14 @@ double overall_success(const EvalSummary& s) {
   return -1;
 }
 
+std::unique_ptr<ModularAgent> make_modular_agent(const PipelinePreset& p) {
+  std::unique_ptr<Agent> a = make_agent(p);
+  auto* m = dynamic_cast<ModularAgent*>(a.get());
+  if (m == nullptr) throw Error("pipeline " + p.source + " is not a modular agent");
+  a.release();
+  return std::unique_ptr<ModularAgent>(m);
+}
+
 /// Wraps a ModularAgent; counts observations that carried a privileged handle.
 class FrontierProbe : public Agent {
  public:
@@ -92,6 +100,7 @@ class FrontierProbe : public Agent {
     if (obs.privileged != nullptr) ++seen_;
     return a_->act(obs);
   }
+  AgentNeeds needs() const override { return a_->needs(); }
 
  private:
   std::unique_ptr<ModularAgent> a_;
@@ -119,7 +128,11 @@ class OracleProbe : public Agent {
     stripped.privileged = nullptr;
     return a_->act_with(stripped, &oracle);
   }
-  bool needs_privileged() const override { return true; }
+  AgentNeeds needs() const override {
+    AgentNeeds n = a_->needs();
+    n.privileged = true;
+    return n;
+  }
 
  private:
   std::unique_ptr<ModularAgent> a_;

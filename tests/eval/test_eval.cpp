@@ -20,50 +20,12 @@
 
 #include <fcntl.h>
 
-#include "../common/generation.hpp"
+#include "eval_fixture.hpp"
 
 using namespace beyond;
+using namespace beyond::test;
 
 namespace {
-
-/// A small generated house and 4 episodes per class on set0 / set1 / set2, in a temp dir.
-struct Fixture {
-  fs::path dir;
-  Fixture() {
-    dir = fs::temp_directory_path() / ("beyond_eval_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    save_scene(generate_house("house_t", 3, test::small_house_settings(120.f, 30, 60)),
-               dir / "scenes");
-    json j = json::parse(R"({"classes": ["chair", "bed", "potted plant", "couch"],
-                             "episodes_per_class": 4, "max_retries": 500})");
-    j["bins"] = test::demo_sets_bins();
-    const EpisodeSpec spec = EpisodeSpec::from_json(j, "tiny-spec");
-    const GenerateOptions g = test::quiet_generate_options(2, 5, "scenes", dir / "cache");
-    write_episode_sets(generate_episode_sets({dir / "scenes" / "house_t.glb"}, spec, g), spec,
-                       dir / "episodes");
-  }
-  ~Fixture() { fs::remove_all(dir); }
-};
-
-const Fixture& fixture() {
-  static Fixture f;
-  return f;
-}
-
-EvalOptions options(const std::string& run, const std::string& pipeline = "random",
-                    const std::string& set = "set0") {
-  const Fixture& f = fixture();
-  EvalOptions o;
-  o.episodes = f.dir / "episodes" / set;
-  o.scenes_dir = f.dir;
-  o.out_dir = f.dir / "runs" / run;
-  o.pipeline = resolve_pipeline(pipeline);
-  o.cache_dir = f.dir / "cache";
-  o.threads = 1;
-  o.seed = 9;
-  o.progress = false;
-  return o;
-}
 
 /// The result lines, sorted.
 std::vector<std::string> sorted_lines(const fs::path& run) {
@@ -205,7 +167,7 @@ int run_cli(const std::string& args) {
 }  // namespace
 
 TEST(EvalCli, BadInputsExitTwoWithoutDamage) {
-  const Fixture& f = fixture();
+  const EvalFixture& f = fixture();
   const fs::path run = f.dir / "runs" / "cli";
   const std::string base = "--episodes " + (f.dir / "episodes" / "set0").string() +
                            " --scenes-dir " + f.dir.string() + " --cache " +
@@ -318,38 +280,16 @@ class CheckingAgent : public Agent {
     }
     return h.best_next_action();
   }
-  bool needs_privileged() const override { return true; }
+  AgentNeeds needs() const override {
+    AgentNeeds n;
+    n.privileged = true;
+    return n;
+  }
 
  private:
   Checks& c_;
   EpisodeInfo info_;
 };
-
-/// A PointNav dataset from the fixture's set0: each episode's goal is the first view point of its
-/// category's first goal object, so the episodes of one category share a goal point.
-fs::path pointnav_episodes() {
-  const Fixture& f = fixture();
-  const fs::path out = f.dir / "episodes" / "pointnav";
-  static bool written = false;
-  if (written) return out;
-  const EpisodeDataset obj = read_dataset(f.dir / "episodes" / "set0");
-  EpisodeDataset d;
-  d.task = EpisodeDataset::Task::PointNav;
-  for (const Episode& e : obj.episodes) {
-    const auto* goals = obj.goals_for(e);
-    if (goals == nullptr || goals->empty() || goals->front().view_points.empty()) continue;
-    Episode p = e;
-    p.object_category.clear();
-    PointGoal g;
-    g.position = goals->front().view_points.front().position;
-    g.radius = 0.2;
-    p.goals = {g};
-    d.episodes.push_back(p);
-  }
-  write_dataset(d, out, "pointnav", DatasetLayout::Split);
-  written = true;
-  return out;
-}
 
 std::vector<std::string> lines_without(const fs::path& run, const char* key) {
   std::vector<std::string> out;
@@ -369,7 +309,8 @@ TEST(Eval, AgentGetsGpsCompassAndEpisodeInfo) {
   o.threads = 2;
   o.agent_factory = [&c](const PipelinePreset&) { return std::make_unique<CheckingAgent>(c); };
   const EvalSummary s = run_eval(o);
-  EXPECT_EQ(s.task, "objectnav");
+  EXPECT_EQ(s.task, EpisodeDataset::Task::ObjectNav);
+  EXPECT_EQ(s.to_json()["task"], "objectnav");
   EXPECT_GT(c.episodes.load(), 0);
   EXPECT_GT(c.observations.load(), c.episodes.load());
   EXPECT_EQ(c.bad_info.load(), 0);
@@ -399,7 +340,8 @@ TEST(Eval, PointNavEpisodesRunPointNav) {
   o.threads = 2;
   o.agent_factory = [&c](const PipelinePreset&) { return std::make_unique<CheckingAgent>(c); };
   const EvalSummary s = run_eval(o);
-  EXPECT_EQ(s.task, "pointnav");
+  EXPECT_EQ(s.task, EpisodeDataset::Task::PointNav);
+  EXPECT_EQ(s.to_json()["task"], "pointnav");
   EXPECT_EQ(c.bad_info.load(), 0);
   EXPECT_EQ(c.bad_gps.load(), 0);
   EXPECT_EQ(c.bad_goal.load(), 0);
@@ -514,7 +456,7 @@ TEST(Eval, RecordTrajectories) {
 }
 
 TEST(EvalCli, RecordFlag) {
-  const Fixture& f = fixture();
+  const EvalFixture& f = fixture();
   const fs::path run = f.dir / "runs" / "cli_record";
   const std::string base = "--episodes " + (f.dir / "episodes" / "set0").string() +
                            " --scenes-dir " + f.dir.string() + " --cache " +
@@ -529,7 +471,7 @@ TEST(EvalCli, RecordFlag) {
 }
 
 TEST(EvalCli, KillNineThenResumeGivesTheUninterruptedResults) {
-  const Fixture& f = fixture();
+  const EvalFixture& f = fixture();
   auto args = [&](const fs::path& run) {
     return std::vector<std::string>{"eval",
                                     "--episodes",

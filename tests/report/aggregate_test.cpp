@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -264,6 +265,51 @@ TEST(ReportRuns, BadInput) {
   EXPECT_EQ(r.runs[0].skipped_lines, 2);
 }
 
+TEST(ReportRuns, ALastLineWithoutNewlineIsReadNotDropped) {
+  // The report reads results with the reader eval --resume uses (read_result_lines), but keeps
+  // a last line without '\n': a complete one counts, a cut one is reported.
+  const fs::path root = scratch("open_end");
+  const std::vector<Line> lines = oracle_set0();
+  write_run(root / "complete", "oracle", "h0", {lines[0], lines[1]}, "0/1",
+            line_json(lines[2]).dump());
+  EXPECT_EQ(load_runs({root / "complete"}).records.size(), 3u);
+  write_run(root / "cut", "oracle", "h0", {lines[0], lines[1]}, "0/1",
+            line_json(lines[2]).dump().substr(0, 50));
+  const std::string cut = error_of([&] { load_runs({root / "cut"}); });
+  EXPECT_NE(cut.find((root / "cut" / "results.jsonl").string() + ":3"), std::string::npos) << cut;
+  RunLoadOptions skip;
+  skip.skip_bad_lines = true;
+  const LoadedRuns r = load_runs({root / "cut"}, skip);
+  EXPECT_EQ(r.records.size(), 2u);
+  EXPECT_EQ(r.skipped_lines, 1);
+  // eval --resume's reading of the same file drops the cut line instead.
+  EXPECT_EQ(read_result_records(root / "cut" / "results.jsonl").size(), 2u);
+}
+
+TEST(ReportRuns, RecordsAreTheLinesResultRecords) {
+  const fs::path root = scratch("typed");
+  const std::vector<Line> lines = oracle_set0();
+  write_run(root / "r", "oracle", "h0", lines);
+  const LoadedRuns runs = load_runs({root / "r"});
+  ASSERT_EQ(runs.records.size(), lines.size());
+  for (const EpisodeRecord& r : runs.records) {
+    const auto it = std::find_if(lines.begin(), lines.end(), [&](const Line& l) {
+      return l.id == r.episode_id && "demo/" + l.scene + ".json" == r.scene_id;
+    });
+    ASSERT_NE(it, lines.end());
+    ResultRecord want;
+    ASSERT_EQ(ResultRecord::from_json(line_json(*it), want), "");
+    EXPECT_EQ(static_cast<const ResultRecord&>(r), want);
+    EXPECT_EQ(r.scene, it->scene);
+    EXPECT_EQ(r.set, "set0");
+    EXPECT_GE(r.line, 1);
+  }
+  const auto invalid = std::find_if(runs.records.begin(), runs.records.end(),
+                                    [](const EpisodeRecord& r) { return !r.measures.valid; });
+  ASSERT_NE(invalid, runs.records.end());
+  EXPECT_EQ(invalid->measures.invalid_reason, InvalidReason::DInitZero);
+}
+
 TEST(ReportRuns, PointNavLinesAndTrajectories) {
   const fs::path root = scratch("pointnav");
   ordered_json j = line_json({"sa", "1", "", "", true, 1, 0.9, 0.9, 0.1, 2.0, 12, -1, 2.2, 0, ""});
@@ -274,12 +320,14 @@ TEST(ReportRuns, PointNavLinesAndTrajectories) {
   write_run(root / "pn", "oracle", "h0", {}, "0/1", j.dump() + "\n");
   const LoadedRuns r = load_runs({root / "pn"});
   ASSERT_EQ(r.records.size(), 1u);
-  EXPECT_EQ(r.records[0].task, "pointnav");
+  EXPECT_EQ(r.records[0].task, EpisodeDataset::Task::PointNav);
   EXPECT_EQ(r.records[0].pipeline, "oracle (PointNav)");  // never mixed with ObjectNav rows
   EXPECT_EQ(r.records[0].category, "-");
   EXPECT_EQ(r.records[0].set, "h0");  // no bin: the dataset folder's name
   EXPECT_EQ(r.records[0].scene, "sa");
-  EXPECT_TRUE(r.records[0].trajectory.is_object());
+  ASSERT_TRUE(r.records[0].trajectory);
+  EXPECT_EQ(r.records[0].trajectory->positions.size(), 2u);
+  EXPECT_EQ(r.records[0].trajectory->actions, (std::vector<int>{1, 0}));
   const Aggregate a = aggregate(r.records);
   EXPECT_NEAR(*a.find("oracle (PointNav)", "sa", "h0", "-")->all.at("spl").mean, 0.9, 1e-12);
 }
@@ -296,12 +344,13 @@ TEST(ReportAggregate, DecayOnlyWithinABinGroup) {
     r.episode_id = set + std::to_string(records.size());
     r.category = "chair";
     r.set = set;
-    r.set_group = group;
-    r.valid = true;
-    r.success = success;
-    r.spl = success;
-    r.d_init = 1.0;
-    r.path_length = 1.0;
+    r.bin_group = group;
+    r.measures.valid = true;
+    r.measures.invalid_reason = InvalidReason::None;
+    r.measures.success = success;
+    r.measures.spl = success;
+    r.measures.d_init = 1.0;
+    r.measures.path_length = 1.0;
     records.push_back(r);
   };
   add("set0", "distance", 1.0);

@@ -1,6 +1,6 @@
 #pragma once
 // Hand-made run folders for the report tests: manifests and results lines in the format
-// beyond eval writes (lib/eval/src/runner.cpp, measures_to_json).
+// beyond eval writes (ResultRecord, lib/eval/include/beyond/eval/result_record.hpp).
 #include <beyond/core/io.hpp>
 
 #include <unistd.h>

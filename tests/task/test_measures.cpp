@@ -1,4 +1,5 @@
 #include <beyond/core/error.hpp>
+#include <beyond/task/habitat_io.hpp>
 #include <beyond/task/measures.hpp>
 #include <beyond/task/objectnav_task.hpp>
 
@@ -194,7 +195,7 @@ TEST(ObjectNavTask, StopAtStartOneMetreAway) {
   EXPECT_TRUE(task.done());
   const EpisodeMeasures m = task.measures();
   EXPECT_TRUE(m.valid);
-  EXPECT_EQ(m.invalid_reason, "");
+  EXPECT_EQ(m.invalid_reason, InvalidReason::None);
   EXPECT_TRUE(m.stop_called);
   EXPECT_NEAR(m.d_init, 1.0, 1e-4);
   EXPECT_EQ(m.success, 0.0);
@@ -291,7 +292,7 @@ TEST(ObjectNavTask, UnreachableGoalIsInvalidNeverNaN) {
   task.step(Action::Stop, false);
   const EpisodeMeasures m = task.measures();
   EXPECT_FALSE(m.valid);
-  EXPECT_EQ(m.invalid_reason, "goal_unreachable");
+  EXPECT_EQ(m.invalid_reason, InvalidReason::GoalUnreachable);
   EXPECT_EQ(m.distance_to_goal_status, GeodesicResult::Status::Unreachable);
   EXPECT_EQ(m.success, 0.0);
   EXPECT_EQ(m.spl, 0.0);
@@ -308,23 +309,23 @@ TEST(ObjectNavTask, UnreachableGoalIsInvalidNeverNaN) {
 
 TEST(ObjectNavTask, OtherInvalidEpisodes) {
   ObjectNavTask task(wall_navmesh(), fields());
-  EXPECT_EQ(task.measures().invalid_reason, "not_reset");
+  EXPECT_EQ(task.measures().invalid_reason, InvalidReason::NotReset);
   EXPECT_THROW(task.step(Action::Stop, false), Error);
   EXPECT_THROW(task.observe(true), Error);
 
   EXPECT_FALSE(task.reset(episode(on_floor(5, 5), 0.0, "sofa")));  // no goals entry
-  EXPECT_EQ(task.measures().invalid_reason, "no_goal");
+  EXPECT_EQ(task.measures().invalid_reason, InvalidReason::NoGoal);
   EXPECT_FALSE(task.reset(episode(on_floor(5, 5), 0.0, "toilet")));  // no view point
-  EXPECT_EQ(task.measures().invalid_reason, "no_goal");
+  EXPECT_EQ(task.measures().invalid_reason, InvalidReason::NoGoal);
   EXPECT_FALSE(task.reset(episode(Vec3f(50, 0, 50))));  // nothing in the snap box
-  EXPECT_EQ(task.measures().invalid_reason, "start_off_navmesh");
+  EXPECT_EQ(task.measures().invalid_reason, InvalidReason::StartOffNavmesh);
   // Starting on the view point itself.
   const bool valid = task.reset(episode(view_point()));
   const EpisodeMeasures m = task.measures();
   if (valid) {
     EXPECT_GT(m.d_init, 0.0);  // a round-off distance, still a valid division
   } else {
-    EXPECT_EQ(m.invalid_reason, "d_init_zero");
+    EXPECT_EQ(m.invalid_reason, InvalidReason::DInitZero);
     EXPECT_EQ(m.d_init, 0.0);
   }
   task.step(Action::Stop, false);
@@ -475,6 +476,76 @@ TEST(ObjectNavTask, MeasuresJsonHasFixedKeys) {
   EXPECT_EQ(j["distance_to_goal_status"], "ok");
 }
 
+TEST(Measures, InvalidReasonsKeepTheirStrings) {
+  const std::vector<std::pair<InvalidReason, std::string>> names = {
+      {InvalidReason::None, ""},
+      {InvalidReason::NotReset, "not_reset"},
+      {InvalidReason::NoGoal, "no_goal"},
+      {InvalidReason::GoalOffMesh, "goal_off_mesh"},
+      {InvalidReason::StartOffNavmesh, "start_off_navmesh"},
+      {InvalidReason::StartOffGoalMesh, "start_off_goal_mesh"},
+      {InvalidReason::GoalUnreachable, "goal_unreachable"},
+      {InvalidReason::DInitZero, "d_init_zero"},
+      {InvalidReason::DInitNotFinite, "d_init_not_finite"}};
+  for (const auto& [reason, name] : names) {
+    EXPECT_EQ(to_string(reason), name);
+    EXPECT_EQ(parse_invalid_reason(name), reason) << name;
+  }
+  EXPECT_FALSE(parse_invalid_reason("no goal"));
+  EXPECT_FALSE(parse_invalid_reason("NoGoal"));
+  EXPECT_EQ(EpisodeMeasures{}.invalid_reason, InvalidReason::NotReset);
+  for (const auto s : {GeodesicResult::Status::Ok, GeodesicResult::Status::Unreachable,
+                       GeodesicResult::Status::OffMesh})
+    EXPECT_EQ(parse_geodesic_status(to_string(s)), s);
+  EXPECT_FALSE(parse_geodesic_status("offmesh"));
+}
+
+TEST(Measures, TaskKindKeepsItsStrings) {
+  EXPECT_STREQ(to_string(EpisodeDataset::Task::ObjectNav), "objectnav");
+  EXPECT_STREQ(to_string(EpisodeDataset::Task::PointNav), "pointnav");
+  EXPECT_EQ(parse_task("objectnav"), EpisodeDataset::Task::ObjectNav);
+  EXPECT_EQ(parse_task("pointnav"), EpisodeDataset::Task::PointNav);
+  EXPECT_FALSE(parse_task("ObjectNav"));  // the display name (task_name) is not the key
+  EXPECT_FALSE(parse_task(""));
+}
+
+TEST(Measures, JsonRoundTrip) {
+  ObjectNavTask task(wall_navmesh(), fields());
+  ASSERT_TRUE(task.reset(episode(on_floor(5, 5))));
+  run(task, repeat(Action::MoveForward, 3));
+  task.step(Action::Stop, true);
+  const EpisodeMeasures m = task.measures();
+  EpisodeMeasures back;
+  EXPECT_EQ(measures_from_json(measures_to_json(m), back), "");
+  EXPECT_EQ(back, m);
+  EXPECT_EQ(measures_to_json(back).dump(), measures_to_json(m).dump());
+
+  EXPECT_FALSE(task.reset(episode(Vec3f(50, 0, 50))));
+  const EpisodeMeasures invalid = task.measures();
+  EXPECT_EQ(measures_from_json(measures_to_json(invalid), back), "");
+  EXPECT_EQ(back, invalid);
+
+  // Problems are named; optional keys take their defaults.
+  ordered_json j = measures_to_json(m);
+  j.erase("spl");
+  EXPECT_EQ(measures_from_json(j, back), "missing \"spl\"");
+  j = measures_to_json(m);
+  j["invalid_reason"] = "lost";
+  EXPECT_NE(measures_from_json(j, back).find("invalid_reason"), std::string::npos);
+  j = measures_to_json(m);
+  j["steps"] = 2.5;
+  EXPECT_EQ(measures_from_json(j, back), "\"steps\" is not an integer");
+  j = measures_to_json(m);
+  j["success"] = 0.5;
+  EXPECT_EQ(measures_from_json(j, back), "\"success\" is neither 0 nor 1");
+  j = measures_to_json(m);
+  for (const char* key : {"invalid_reason", "stop_called", "distance_to_goal_status"}) j.erase(key);
+  EXPECT_EQ(measures_from_json(j, back), "");
+  EXPECT_EQ(back.invalid_reason, InvalidReason::None);
+  EXPECT_FALSE(back.stop_called);
+  EXPECT_EQ(back.distance_to_goal_status, GeodesicResult::Status::Ok);
+}
+
 TEST(ObjectNavTask, SlidingConfigReachesTheSimulator) {
   TaskConfig c;
   c.actions.allow_sliding = true;
@@ -523,11 +594,11 @@ TEST(PointNavTask, SuccessWithinTheGoalRadius) {
   Episode none = e;
   none.goals.clear();
   EXPECT_FALSE(task.reset(none));
-  EXPECT_EQ(task.measures().invalid_reason, "no_goal");
+  EXPECT_EQ(task.measures().invalid_reason, InvalidReason::NoGoal);
   Episode behind = e;
   behind.goals[0].position = Vec3d(5, 0, 1);
   EXPECT_FALSE(task.reset(behind));
-  EXPECT_EQ(task.measures().invalid_reason, "goal_unreachable");
+  EXPECT_EQ(task.measures().invalid_reason, InvalidReason::GoalUnreachable);
   task.step(Action::Stop, false);
   expect_all_finite(measures_to_json(task.measures()));
 }

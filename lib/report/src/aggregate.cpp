@@ -192,16 +192,16 @@ Stat compute_stat(const std::vector<double>& v, bool rate, const AggregateOption
 namespace {
 
 double metric_value(const EpisodeRecord& r, const std::string& m) {
-  if (m == "success") return r.success;
-  if (m == "spl") return r.spl;
-  if (m == "softspl") return r.softspl;
-  if (m == "distance_to_goal") return r.distance_to_goal;
-  if (m == "steps") return r.steps;
-  if (m == "collisions") return r.collisions;
-  if (m == "path_length") return r.path_length;
-  if (m == "d_init") return r.d_init;
-  if (m == "fto") return r.fto;
-  if (m == "fto_seen") return r.fto >= 0 ? 1.0 : 0.0;
+  if (m == "success") return r.measures.success;
+  if (m == "spl") return r.measures.spl;
+  if (m == "softspl") return r.measures.softspl;
+  if (m == "distance_to_goal") return r.measures.distance_to_goal;
+  if (m == "steps") return r.measures.steps;
+  if (m == "collisions") return r.measures.collisions;
+  if (m == "path_length") return r.measures.path_length;
+  if (m == "d_init") return r.measures.d_init;
+  if (m == "fto") return r.measures.fto;
+  if (m == "fto_seen") return r.measures.fto >= 0 ? 1.0 : 0.0;
   return 0.0;
 }
 
@@ -217,7 +217,7 @@ SubsetStats subset_stats(const std::vector<const EpisodeRecord*>& rs, const Grou
     std::vector<double> values;
     values.reserve(rs.size());
     for (const EpisodeRecord* r : rs) {
-      if (m.name == "fto" && r->fto < 0) continue;
+      if (m.name == "fto" && r->measures.fto < 0) continue;
       values.push_back(metric_value(*r, m.name));
     }
     if (m.rate || m.name == "fto") {
@@ -265,7 +265,7 @@ Aggregate aggregate(const std::vector<EpisodeRecord>& records, const AggregateOp
     pipelines.insert(r.pipeline);
     scenes.insert(r.scene);
     sets.insert(r.set);
-    group_of_set.emplace(r.set, r.set_group);
+    group_of_set.emplace(r.set, r.bin_group.value_or(""));
     categories.insert(r.category);
     for (int mask = 0; mask < 16; ++mask) {
       GroupKey k{(mask & 1) ? kAll : r.pipeline, (mask & 2) ? kAll : r.scene,
@@ -290,15 +290,17 @@ Aggregate aggregate(const std::vector<EpisodeRecord>& records, const AggregateOp
     g.episodes = static_cast<int>(todo[i].second->size());
     std::vector<const EpisodeRecord*> valid, successful;
     for (const EpisodeRecord* r : *todo[i].second) {
-      if (!r->valid) {
+      const EpisodeMeasures& m = r->measures;
+      if (!m.valid) {
         ++g.invalid;
-        ++g.invalid_reasons[r->invalid_reason.empty() ? "unknown" : r->invalid_reason];
+        ++g.invalid_reasons[m.invalid_reason == InvalidReason::None ? "unknown"
+                                                                    : to_string(m.invalid_reason)];
         continue;
       }
       valid.push_back(r);
-      if (r->success > 0.5) successful.push_back(r);
-      g.d_init_min = g.d_init_min ? std::min(*g.d_init_min, r->d_init) : r->d_init;
-      g.d_init_max = g.d_init_max ? std::max(*g.d_init_max, r->d_init) : r->d_init;
+      if (m.success > 0.5) successful.push_back(r);
+      g.d_init_min = g.d_init_min ? std::min(*g.d_init_min, m.d_init) : m.d_init;
+      g.d_init_max = g.d_init_max ? std::max(*g.d_init_max, m.d_init) : m.d_init;
     }
     g.valid = static_cast<int>(valid.size());
     g.successes = static_cast<int>(successful.size());

@@ -184,7 +184,7 @@ void make_plots(const ReportOptions& o, const Aggregate& a, const LoadedRuns& ru
   // Count grids: geodesic distance (rows) x SPL (columns), per pipeline.
   double dmax = 0;
   for (const auto& r : runs.records)
-    if (r.valid) dmax = std::max(dmax, r.d_init);
+    if (r.measures.valid) dmax = std::max(dmax, r.measures.d_init);
   std::vector<double> edges = {0};
   if (dmax <= 12) {
     for (int e = 1; e < dmax + 1e-9 || edges.size() < 2; ++e) edges.push_back(e);
@@ -204,11 +204,12 @@ void make_plots(const ReportOptions& o, const Aggregate& a, const LoadedRuns& ru
       g.cols.push_back("(" + fmt(k / 10.0, 1) + "," + fmt((k + 1) / 10.0, 1) + "]");
     g.counts.assign(g.rows.size(), std::vector<int>(g.cols.size(), 0));
     for (const auto& r : runs.records) {
-      if (!r.valid || r.pipeline != p) continue;
+      const EpisodeMeasures& m = r.measures;
+      if (!m.valid || r.pipeline != p) continue;
       size_t row = 0;
-      while (row + 2 < edges.size() && r.d_init >= edges[row + 1]) ++row;
+      while (row + 2 < edges.size() && m.d_init >= edges[row + 1]) ++row;
       const size_t col =
-          r.spl <= 0 ? 0 : static_cast<size_t>(std::clamp(std::ceil(r.spl * 10 - 1e-9), 1.0, 10.0));
+          m.spl <= 0 ? 0 : static_cast<size_t>(std::clamp(std::ceil(m.spl * 10 - 1e-9), 1.0, 10.0));
       ++g.counts[row][col];
     }
     const fs::path stem = dir / ("grid_" + safe_name(p));
@@ -232,16 +233,18 @@ void make_maps(const ReportOptions& o, const LoadedRuns& runs, std::vector<Figur
   std::map<std::pair<std::string, std::string>,
            std::pair<const EpisodeRecord*, const EpisodeRecord*>>
       picks;
-  auto better = [](const EpisodeRecord& a, const EpisodeRecord& b) {
+  auto better = [](const EpisodeRecord& x, const EpisodeRecord& y) {
+    const EpisodeMeasures &a = x.measures, &b = y.measures;
     return std::make_tuple(a.spl, a.softspl, -a.steps) >
            std::make_tuple(b.spl, b.softspl, -b.steps);
   };
-  auto worse = [](const EpisodeRecord& a, const EpisodeRecord& b) {
+  auto worse = [](const EpisodeRecord& x, const EpisodeRecord& y) {
+    const EpisodeMeasures &a = x.measures, &b = y.measures;
     return std::make_tuple(a.softspl, a.spl, -a.d_init) <
            std::make_tuple(b.softspl, b.spl, -b.d_init);
   };
   for (const auto& r : runs.records) {
-    if (!r.valid || !r.trajectory.is_object()) continue;
+    if (!r.measures.valid || !r.trajectory) continue;
     auto& [best, worst] = picks[{r.pipeline, r.set}];
     if (best == nullptr || better(r, *best)) best = &r;
     if (worst == nullptr || worse(r, *worst)) worst = &r;
@@ -264,7 +267,7 @@ void make_maps(const ReportOptions& o, const LoadedRuns& runs, std::vector<Figur
       q.episodes = run.episodes;
       q.scene_id = r->scene_id;
       q.episode_id = r->episode_id;
-      q.trajectory = r->trajectory;
+      q.trajectory = to_json(*r->trajectory);
       q.agent =
           run.fingerprint.contains("agent")
               ? agent_spec_from_json(run.fingerprint["agent"], (run.dir / "manifest.json").string())
@@ -272,8 +275,8 @@ void make_maps(const ReportOptions& o, const LoadedRuns& runs, std::vector<Figur
       q.cache_dir = o.cache_dir;
       q.title = key.first + " " + key.second + (which == 0 ? " best: " : " worst: ") + r->scene +
                 " ep " + r->episode_id + " (" + r->category + "), " +
-                (r->success > 0.5 ? "success" : "failure") + ", SPL " + fmt(r->spl, 2) +
-                ", SoftSPL " + fmt(r->softspl, 2);
+                (r->measures.success > 0.5 ? "success" : "failure") + ", SPL " +
+                fmt(r->measures.spl, 2) + ", SoftSPL " + fmt(r->measures.softspl, 2);
       q.out_png = o.out_dir / "maps" /
                   (safe_name(key.first) + "_" + safe_name(key.second) +
                    (which == 0 ? "_best.png" : "_worst.png"));
@@ -390,7 +393,7 @@ ReportResult run_report(const ReportOptions& o) {
   res.runs = static_cast<int>(runs.runs.size());
   res.episodes = static_cast<int>(runs.records.size());
   res.skipped_lines = runs.skipped_lines;
-  for (const auto& r : runs.records) res.invalid += r.valid ? 0 : 1;
+  for (const auto& r : runs.records) res.invalid += r.measures.valid ? 0 : 1;
 
   std::vector<TableDoc> docs = {scene_summary_tables(agg), pipeline_comparison_tables(agg),
                                 class_tables(agg), decay_tables(agg), metric_tables(agg)};

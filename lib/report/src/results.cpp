@@ -4,7 +4,6 @@
 #include <beyond/task/episode.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>
@@ -33,45 +32,9 @@ bool is_run_dir(const fs::path& d) {
          fs::is_regular_file(d / "results.jsonl", ec);
 }
 
-/// Reads a number field; "" when fine.
-std::string get_number(const ordered_json& j, const char* key, double& out) {
-  auto it = j.find(key);
-  if (it == j.end()) return std::string("missing \"") + key + "\"";
-  if (!it->is_number()) return std::string("\"") + key + "\" is not a number";
-  out = it->get<double>();
-  if (!std::isfinite(out)) return std::string("\"") + key + "\" is not finite";
-  return "";
-}
-
-std::string get_int(const ordered_json& j, const char* key, int& out) {
-  double v = 0;
-  std::string e = get_number(j, key, v);
-  if (!e.empty()) return e;
-  if (v != std::floor(v) || std::fabs(v) > 2e9)
-    return std::string("\"") + key + "\" is not an integer";
-  out = static_cast<int>(v);
-  return "";
-}
-
-std::string get_text(const ordered_json& j, const char* key, std::string& out, bool required) {
-  auto it = j.find(key);
-  if (it == j.end() || it->is_null()) {
-    if (required) return std::string("missing \"") + key + "\"";
-    return "";
-  }
-  if (!it->is_string()) return std::string("\"") + key + "\" is not a string";
-  out = it->get<std::string>();
-  if (required && out.empty()) return std::string("\"") + key + "\" is empty";
-  return "";
-}
-
 /// The measures that must agree for two lines of one episode to be duplicates.
 bool same_measures(const EpisodeRecord& a, const EpisodeRecord& b) {
-  return a.valid == b.valid && a.invalid_reason == b.invalid_reason &&
-         a.stop_called == b.stop_called && a.success == b.success && a.spl == b.spl &&
-         a.softspl == b.softspl && a.distance_to_goal == b.distance_to_goal &&
-         a.path_length == b.path_length && a.d_init == b.d_init && a.steps == b.steps &&
-         a.collisions == b.collisions && a.fto == b.fto && a.category == b.category;
+  return a.measures == b.measures && a.category == b.category;
 }
 
 json without_shard(json fp) {
@@ -92,46 +55,6 @@ std::string text_or(const json& j, const char* key, const std::string& fallback)
 }
 
 }  // namespace
-
-std::string parse_result_line(const std::string& line, EpisodeRecord& r, bool keep_trajectory) {
-  ordered_json j = ordered_json::parse(line, nullptr, false);
-  if (j.is_discarded()) return "not valid JSON";
-  if (!j.is_object()) return "not a JSON object";
-  std::string e;
-  if (!(e = get_text(j, "scene_id", r.scene_id, true)).empty()) return e;
-  if (!(e = get_text(j, "episode_id", r.episode_id, true)).empty()) return e;
-  if (!(e = get_text(j, "category", r.category, false)).empty()) return e;
-  if (r.category.empty()) r.category = "-";
-  if (!(e = get_text(j, "bin", r.set, false)).empty()) return e;
-  if (!(e = get_text(j, "task", r.task, false)).empty()) return e;
-  if (!(e = get_text(j, "bin_group", r.set_group, false)).empty()) return e;
-  if (!(e = get_text(j, "invalid_reason", r.invalid_reason, false)).empty()) return e;
-  auto valid = j.find("valid");
-  if (valid == j.end() || !valid->is_boolean()) return "missing or non-boolean \"valid\"";
-  r.valid = valid->get<bool>();
-  auto stop = j.find("stop_called");
-  if (stop != j.end() && stop->is_boolean()) r.stop_called = stop->get<bool>();
-  struct NumField {
-    const char* key;
-    double* out;
-  };
-  for (const NumField& f :
-       {NumField{"success", &r.success}, NumField{"spl", &r.spl}, NumField{"softspl", &r.softspl},
-        NumField{"distance_to_goal", &r.distance_to_goal}, NumField{"path_length", &r.path_length},
-        NumField{"d_init", &r.d_init}})
-    if (!(e = get_number(j, f.key, *f.out)).empty()) return e;
-  if (!(e = get_int(j, "steps", r.steps)).empty()) return e;
-  if (!(e = get_int(j, "collisions", r.collisions)).empty()) return e;
-  if (!(e = get_int(j, "fto", r.fto)).empty()) return e;
-  if (r.success != 0.0 && r.success != 1.0) return "\"success\" is neither 0 nor 1";
-  r.scene = scene_name(r.scene_id);
-  auto traj = j.find("trajectory");
-  if (traj != j.end() && !traj->is_null()) {
-    if (!traj->is_object()) return "\"trajectory\" is not an object";
-    if (keep_trajectory) r.trajectory = *traj;
-  }
-  return "";
-}
 
 std::vector<fs::path> expand_run_dirs(const std::vector<fs::path>& args) {
   if (args.empty()) throw InputError("--runs", "", "no run folders given");
@@ -158,69 +81,77 @@ std::vector<fs::path> expand_run_dirs(const std::vector<fs::path>& args) {
   return {out.begin(), out.end()};
 }
 
-LoadedRuns load_runs(const std::vector<fs::path>& run_dirs, const RunLoadOptions& options) {
-  if (run_dirs.empty()) throw InputError("--runs", "", "no runs");
-  LoadedRuns loaded;
-  for (const auto& dir : run_dirs) {
-    const fs::path manifest_file = dir / "manifest.json";
-    const fs::path results_file = dir / "results.jsonl";
-    std::error_code ec;
-    if (!fs::is_regular_file(manifest_file, ec))
-      throw InputError(manifest_file.string(), "",
-                       "missing: every run folder needs the manifest beyond eval writes");
-    const json manifest = read_json(manifest_file);
-    if (!manifest.is_object() || !manifest.contains("fingerprint") ||
-        !manifest["fingerprint"].is_object())
-      throw InputError(manifest_file.string(), "fingerprint", "missing or not an object");
-    RunInfo run;
-    run.dir = dir;
-    run.fingerprint = manifest["fingerprint"];
-    run.pipeline = pipeline_name_of(manifest);
-    if (run.pipeline.empty())
-      throw InputError(manifest_file.string(), "fingerprint.pipeline",
-                       "no pipeline name (pipeline_name, pipeline.name or pipeline.agent)");
-    run.episodes = text_or(manifest, "episodes", "");
-    run.scenes_dir = text_or(manifest, "scenes_dir", "");
-    run.shard = text_or(run.fingerprint, "shard", "0/1");
-    if (!fs::is_regular_file(results_file, ec))
-      throw InputError(results_file.string(), "", "missing (the run wrote no results)");
-    const std::string fallback_set =
-        run.episodes.empty() ? "-" : fs::path(run.episodes).lexically_normal().filename().string();
-    const int run_index = static_cast<int>(loaded.runs.size());
-    const std::string bytes = read_file(results_file);
-    size_t pos = 0;
-    int line_no = 0;
-    while (pos < bytes.size()) {
-      size_t nl = bytes.find('\n', pos);
-      if (nl == std::string::npos) nl = bytes.size();
-      ++line_no;
-      std::string line = bytes.substr(pos, nl - pos);
-      pos = nl + 1;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.find_first_not_of(" \t") == std::string::npos) continue;
-      EpisodeRecord r;
-      const std::string problem = parse_result_line(line, r, options.keep_trajectories);
-      if (!problem.empty()) {
-        const std::string where = results_file.string() + ":" + std::to_string(line_no);
+namespace {
+
+/// A run folder's manifest.
+RunInfo read_manifest(const fs::path& dir) {
+  const fs::path manifest_file = dir / "manifest.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(manifest_file, ec))
+    throw InputError(manifest_file.string(), "",
+                     "missing: every run folder needs the manifest beyond eval writes");
+  const json manifest = read_json(manifest_file);
+  if (!manifest.is_object() || !manifest.contains("fingerprint") ||
+      !manifest["fingerprint"].is_object())
+    throw InputError(manifest_file.string(), "fingerprint", "missing or not an object");
+  RunInfo run;
+  run.dir = dir;
+  run.fingerprint = manifest["fingerprint"];
+  run.pipeline = pipeline_name_of(manifest);
+  if (run.pipeline.empty())
+    throw InputError(manifest_file.string(), "fingerprint.pipeline",
+                     "no pipeline name (pipeline_name, pipeline.name or pipeline.agent)");
+  run.episodes = text_or(manifest, "episodes", "");
+  run.scenes_dir = text_or(manifest, "scenes_dir", "");
+  run.shard = text_or(run.fingerprint, "shard", "0/1");
+  return run;
+}
+
+/// The report's record of a good line of `run` (index run_index).
+EpisodeRecord episode_record(ResultLine& line, const RunInfo& run, int run_index,
+                             const std::string& fallback_set) {
+  EpisodeRecord r;
+  static_cast<ResultRecord&>(r) = std::move(line.record);
+  if (r.category.empty()) r.category = "-";
+  r.scene = scene_name(r.scene_id);
+  // PointNav results never share a table row with ObjectNav ones of the same name.
+  r.pipeline =
+      r.task == EpisodeDataset::Task::PointNav ? run.pipeline + " (PointNav)" : run.pipeline;
+  r.set = !r.bin.empty() ? r.bin : fallback_set;
+  r.run = run_index;
+  r.line = line.number;
+  return r;
+}
+
+/// Reads the results of `run` (the next of loaded.runs) into loaded.records.
+void read_lines(RunInfo& run, const RunLoadOptions& options, LoadedRuns& loaded) {
+  const fs::path results_file = run.dir / "results.jsonl";
+  std::error_code ec;
+  if (!fs::is_regular_file(results_file, ec))
+    throw InputError(results_file.string(), "", "missing (the run wrote no results)");
+  std::string fallback_set =
+      run.episodes.empty() ? "-" : fs::path(run.episodes).lexically_normal().filename().string();
+  if (fallback_set.empty()) fallback_set = "-";
+  const int run_index = static_cast<int>(loaded.runs.size());
+  // Every line, a last one without '\n' too: a damaged line is reported, not hidden.
+  read_result_lines(
+      results_file, PartialLastLine::Read, options.keep_trajectories, [&](ResultLine& line) {
+        if (line.problem.empty()) {
+          loaded.records.push_back(episode_record(line, run, run_index, fallback_set));
+          ++run.records;
+          return;
+        }
+        const std::string where = results_file.string() + ":" + std::to_string(line.number);
         if (!options.skip_bad_lines)
-          throw InputError(where, "", problem + " (--skip-bad-lines skips such lines)");
-        log_warn("report: skipping " + where + ": " + problem);
+          throw InputError(where, "", line.problem + " (--skip-bad-lines skips such lines)");
+        log_warn("report: skipping " + where + ": " + line.problem);
         ++run.skipped_lines;
         ++loaded.skipped_lines;
-        continue;
-      }
-      // PointNav results never share a table row with ObjectNav ones of the same name.
-      r.pipeline = r.task == "pointnav" ? run.pipeline + " (PointNav)" : run.pipeline;
-      if (r.set.empty()) r.set = fallback_set.empty() ? "-" : fallback_set;
-      r.run = run_index;
-      r.line = line_no;
-      loaded.records.push_back(std::move(r));
-      ++run.records;
-    }
-    loaded.runs.push_back(std::move(run));
-  }
+      });
+}
 
-  // One configuration per pipeline name.
+/// One configuration per pipeline name.
+void check_configurations(const LoadedRuns& loaded) {
   std::map<std::string, int> first_of_pipeline;
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
     const RunInfo& run = loaded.runs[i];
@@ -233,8 +164,10 @@ LoadedRuns load_runs(const std::vector<fs::path>& run_dirs, const RunLoadOptions
                            "sensor or agent) in " + other.dir.string() +
                            "; one name must mean one configuration");
   }
+}
 
-  // One episode dataset per (pipeline, set).
+/// One episode dataset per (pipeline, set).
+void check_sources(const LoadedRuns& loaded) {
   std::map<std::pair<std::string, std::string>, int> source_of;
   for (const auto& r : loaded.records) {
     auto [it, fresh] = source_of.emplace(std::make_pair(r.pipeline, r.set), r.run);
@@ -247,8 +180,10 @@ LoadedRuns load_runs(const std::vector<fs::path>& run_dirs, const RunLoadOptions
                            "\" comes from different episode files here (" + b.episodes +
                            ") and in " + a.dir.string() + " (" + a.episodes + ")");
   }
+}
 
-  // Duplicates and conflicts.
+/// Sorts the records; the same episode twice is an error (duplicate or conflicting).
+void sort_and_check_duplicates(LoadedRuns& loaded) {
   std::sort(loaded.records.begin(), loaded.records.end(),
             [](const EpisodeRecord& a, const EpisodeRecord& b) {
               return std::tie(a.pipeline, a.set, a.scene_id, a.episode_id, a.run, a.line) <
@@ -272,8 +207,10 @@ LoadedRuns load_runs(const std::vector<fs::path>& run_dirs, const RunLoadOptions
       throw InputError(where_b, "", "duplicate episode: " + what + " is also at " + where_a);
     throw InputError(where_b, "", "conflicting results: " + what + " differs from " + where_a);
   }
+}
 
-  // Shards: warn when a run misses some.
+/// Warns when a run misses some of its shards.
+void warn_missing_shards(const LoadedRuns& loaded) {
   std::map<std::string, std::set<std::string>> shards;
   std::map<std::string, std::string> label;
   for (const auto& run : loaded.runs) {
@@ -294,6 +231,22 @@ LoadedRuns load_runs(const std::vector<fs::path>& run_dirs, const RunLoadOptions
       log_warn("report: " + label[key] + " has " + std::to_string(have.size()) + " of " +
                std::to_string(n) + " shards; the tables cover only those");
   }
+}
+
+}  // namespace
+
+LoadedRuns load_runs(const std::vector<fs::path>& run_dirs, const RunLoadOptions& options) {
+  if (run_dirs.empty()) throw InputError("--runs", "", "no runs");
+  LoadedRuns loaded;
+  for (const auto& dir : run_dirs) {
+    RunInfo run = read_manifest(dir);
+    read_lines(run, options, loaded);
+    loaded.runs.push_back(std::move(run));
+  }
+  check_configurations(loaded);
+  check_sources(loaded);
+  sort_and_check_duplicates(loaded);
+  warn_missing_shards(loaded);
   log_info("report: " + std::to_string(loaded.records.size()) + " episode(s) from " +
            std::to_string(loaded.runs.size()) + " run folder(s)");
   return loaded;

@@ -493,6 +493,16 @@ ordered_json goals_json(const EpisodeDataset& d, const std::vector<std::string>&
 
 }  // namespace
 
+const char* to_string(EpisodeDataset::Task task) {
+  return task == EpisodeDataset::Task::PointNav ? "pointnav" : "objectnav";
+}
+
+std::optional<EpisodeDataset::Task> parse_task(std::string_view text) {
+  if (text == "objectnav") return EpisodeDataset::Task::ObjectNav;
+  if (text == "pointnav") return EpisodeDataset::Task::PointNav;
+  return std::nullopt;
+}
+
 EpisodeDataset parse_dataset(const ordered_json& doc, const std::string& file) {
   Merged m;
   merge(m, parse_part(doc, file));

@@ -20,7 +20,67 @@ double finite_or_zero(double v) {
   return std::isfinite(v) ? v : 0.0;
 }
 
+struct ReasonName {
+  InvalidReason reason;
+  const char* name;
+};
+const ReasonName kReasonNames[] = {
+    {InvalidReason::None, ""},
+    {InvalidReason::NotReset, "not_reset"},
+    {InvalidReason::NoGoal, "no_goal"},
+    {InvalidReason::GoalOffMesh, "goal_off_mesh"},
+    {InvalidReason::StartOffNavmesh, "start_off_navmesh"},
+    {InvalidReason::StartOffGoalMesh, "start_off_goal_mesh"},
+    {InvalidReason::GoalUnreachable, "goal_unreachable"},
+    {InvalidReason::DInitZero, "d_init_zero"},
+    {InvalidReason::DInitNotFinite, "d_init_not_finite"},
+};
+
+std::string quoted(const char* key) {
+  return std::string("\"") + key + "\"";
+}
+
+/// A finite number field; "" when fine, else the problem.
+std::string get_number(const ordered_json& j, const char* key, double& out) {
+  const auto it = j.find(key);
+  if (it == j.end()) return "missing " + quoted(key);
+  if (!it->is_number()) return quoted(key) + " is not a number";
+  out = it->get<double>();
+  if (!std::isfinite(out)) return quoted(key) + " is not finite";
+  return "";
+}
+
+std::string get_int(const ordered_json& j, const char* key, int& out) {
+  double v = 0;
+  const std::string e = get_number(j, key, v);
+  if (!e.empty()) return e;
+  if (v != std::floor(v) || std::fabs(v) > 2e9) return quoted(key) + " is not an integer";
+  out = static_cast<int>(v);
+  return "";
+}
+
+/// An optional string field: `out` is left alone when the key is absent or null.
+std::string get_optional_text(const ordered_json& j, const char* key, std::string& out) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return "";
+  if (!it->is_string()) return quoted(key) + " is not a string";
+  out = it->get<std::string>();
+  return "";
+}
+
 }  // namespace
+
+const char* to_string(InvalidReason reason) {
+  for (const ReasonName& r : kReasonNames)
+    if (r.reason == reason) return r.name;
+  return "";
+}
+
+std::optional<InvalidReason> parse_invalid_reason(std::string_view text) {
+  for (const ReasonName& r : kReasonNames)
+    if (text == r.name) return r.reason;
+  return std::nullopt;
+}
 
 const char* to_string(SuccessCriterion c) {
   switch (c) {
@@ -131,10 +191,25 @@ const char* to_string(GeodesicResult::Status s) {
   return "off_mesh";
 }
 
+std::optional<GeodesicResult::Status> parse_geodesic_status(std::string_view text) {
+  for (const auto s : {GeodesicResult::Status::Ok, GeodesicResult::Status::Unreachable,
+                       GeodesicResult::Status::OffMesh})
+    if (text == to_string(s)) return s;
+  return std::nullopt;
+}
+
+bool EpisodeMeasures::operator==(const EpisodeMeasures& o) const {
+  return valid == o.valid && invalid_reason == o.invalid_reason && stop_called == o.stop_called &&
+         success == o.success && spl == o.spl && softspl == o.softspl &&
+         distance_to_goal == o.distance_to_goal &&
+         distance_to_goal_status == o.distance_to_goal_status && path_length == o.path_length &&
+         steps == o.steps && collisions == o.collisions && d_init == o.d_init && fto == o.fto;
+}
+
 ordered_json measures_to_json(const EpisodeMeasures& m) {
   ordered_json j = ordered_json::object();
   j["valid"] = m.valid;
-  j["invalid_reason"] = m.invalid_reason;
+  j["invalid_reason"] = to_string(m.invalid_reason);
   j["stop_called"] = m.stop_called;
   j["success"] = finite_or_zero(m.success);
   j["spl"] = finite_or_zero(m.spl);
@@ -147,6 +222,41 @@ ordered_json measures_to_json(const EpisodeMeasures& m) {
   j["d_init"] = finite_or_zero(m.d_init);
   j["fto"] = m.fto;
   return j;
+}
+
+std::string measures_from_json(const ordered_json& j, EpisodeMeasures& m) {
+  if (!j.is_object()) return "not a JSON object";
+  const auto valid = j.find("valid");
+  if (valid == j.end() || !valid->is_boolean()) return "missing or non-boolean \"valid\"";
+  m.valid = valid->get<bool>();
+  std::string e, text;
+  if (!(e = get_optional_text(j, "invalid_reason", text)).empty()) return e;
+  const std::optional<InvalidReason> reason = parse_invalid_reason(text);
+  if (!reason) return "\"invalid_reason\" is not a known reason (\"" + text + "\")";
+  m.invalid_reason = *reason;
+  const auto stop = j.find("stop_called");
+  m.stop_called = false;
+  if (stop != j.end() && !stop->is_null()) {
+    if (!stop->is_boolean()) return "\"stop_called\" is not a boolean";
+    m.stop_called = stop->get<bool>();
+  }
+  text = to_string(GeodesicResult::Status::Ok);
+  if (!(e = get_optional_text(j, "distance_to_goal_status", text)).empty()) return e;
+  const auto status = parse_geodesic_status(text);
+  if (!status) return "\"distance_to_goal_status\" is not ok, unreachable or off_mesh";
+  m.distance_to_goal_status = *status;
+  for (const auto& [key, out] :
+       {std::make_pair("success", &m.success), std::make_pair("spl", &m.spl),
+        std::make_pair("softspl", &m.softspl),
+        std::make_pair("distance_to_goal", &m.distance_to_goal),
+        std::make_pair("path_length", &m.path_length), std::make_pair("d_init", &m.d_init)})
+    if (!(e = get_number(j, key, *out)).empty()) return e;
+  for (const auto& [key, out] :
+       {std::make_pair("steps", &m.steps), std::make_pair("collisions", &m.collisions),
+        std::make_pair("fto", &m.fto)})
+    if (!(e = get_int(j, key, *out)).empty()) return e;
+  if (m.success != 0.0 && m.success != 1.0) return "\"success\" is neither 0 nor 1";
+  return "";
 }
 
 double spl_value(bool success, double d_init, double path_length) {

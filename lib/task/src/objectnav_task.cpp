@@ -119,23 +119,23 @@ bool NavTask::reset(const Episode& episode) {
   const ResetResult placed =
       sim_.reset(episode.start_position.cast<float>(), yaw_from_quat_xyzw(episode.start_rotation));
   start_ = sim_.state();
-  std::string reason = prepare(episode);
+  InvalidReason reason = prepare(episode);
   track_distance();
-  if (reason.empty() && !placed.on_navmesh) reason = "start_off_navmesh";
-  if (reason.empty()) {
+  if (reason == InvalidReason::None && !placed.on_navmesh) reason = InvalidReason::StartOffNavmesh;
+  if (reason == InvalidReason::None) {
     if (current_.status == GeodesicResult::Status::OffMesh)
-      reason = "start_off_goal_mesh";
+      reason = InvalidReason::StartOffGoalMesh;
     else if (current_.status == GeodesicResult::Status::Unreachable)
-      reason = "goal_unreachable";
+      reason = InvalidReason::GoalUnreachable;
     else if (!std::isfinite(current_.distance))
-      reason = "d_init_not_finite";
+      reason = InvalidReason::DInitNotFinite;
     else if (!(current_.distance > 0.0))
-      reason = "d_init_zero";
+      reason = InvalidReason::DInitZero;
   }
-  if (reason.empty()) d_init_ = current_.distance;
+  if (reason == InvalidReason::None) d_init_ = current_.distance;
   last_ok_distance_ = d_init_;
   invalid_reason_ = reason;
-  return reason.empty();
+  return reason == InvalidReason::None;
 }
 
 void NavTask::observe(bool target_visible) {
@@ -177,7 +177,7 @@ bool NavTask::stop_success() const {
 
 EpisodeMeasures NavTask::measures() const {
   EpisodeMeasures m;
-  m.valid = reset_ && invalid_reason_.empty();
+  m.valid = reset_ && invalid_reason_ == InvalidReason::None;
   m.invalid_reason = invalid_reason_;
   m.stop_called = stop_called_;
   m.steps = steps_;
@@ -201,10 +201,10 @@ ObjectNavTask::ObjectNavTask(const NavMesh& navmesh, const GoalFields& fields,
                              const TaskConfig& config, ObjectBoxes boxes)
     : NavTask(navmesh, config), fields_(&fields), boxes_(std::move(boxes)) {}
 
-std::string ObjectNavTask::prepare(const Episode& episode) {
+InvalidReason ObjectNavTask::prepare(const Episode& episode) {
   goal_ = fields_->for_episode(episode);
   goal_boxes_.clear();
-  if (!goal_ || goal_->goals.view_points.empty()) return "no_goal";
+  if (!goal_ || goal_->goals.view_points.empty()) return InvalidReason::NoGoal;
   for (size_t i = 0; i < goal_->goals.object_ids.size(); ++i) {
     const auto it = boxes_.find(goal_->goals.object_ids[i]);
     if (it != boxes_.end() && !it->second.empty()) {
@@ -214,7 +214,7 @@ std::string ObjectNavTask::prepare(const Episode& episode) {
       goal_boxes_.emplace_back(c, c);
     }
   }
-  return "";
+  return InvalidReason::None;
 }
 
 GeodesicResult ObjectNavTask::goal_distance(const Vec3f& p) const {
@@ -284,23 +284,23 @@ PointNavTask::PointNavTask(const NavMesh& navmesh, const PointGoalFields& fields
                            const TaskConfig& config)
     : NavTask(navmesh, config), fields_(&fields) {}
 
-std::string PointNavTask::prepare(const Episode& episode) {
+InvalidReason PointNavTask::prepare(const Episode& episode) {
   goal_point_.reset();
   goal_radius_.reset();
   // The previous field is let go only after the new one is taken: an episode with the same goal
   // point reuses it from the cache.
   std::shared_ptr<const GeodesicField> previous = std::move(field_);
   field_.reset();
-  if (episode.goals.empty()) return "no_goal";
+  if (episode.goals.empty()) return InvalidReason::NoGoal;
   const Vec3f goal = episode.goals.front().position.cast<float>();
   goal_point_ = goal;
   goal_radius_ = episode.goals.front().radius;
   // Habitat measures to the goal snapped onto the navmesh (its path queries snap both ends).
   const std::optional<Vec3f> snapped = simulator().query().snap(goal);
-  if (!snapped) return "goal_off_mesh";
+  if (!snapped) return InvalidReason::GoalOffMesh;
   field_ = fields_->get(*snapped);
-  if (field_->sources_located() == 0) return "goal_off_mesh";
-  return "";
+  if (field_->sources_located() == 0) return InvalidReason::GoalOffMesh;
+  return InvalidReason::None;
 }
 
 GeodesicResult PointNavTask::goal_distance(const Vec3f& p) const {

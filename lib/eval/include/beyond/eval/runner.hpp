@@ -16,10 +16,15 @@
 /// yaws rounded to 1e-4 (m, rad).
 /// Resume: finished episodes (key scene_id + "/" + episode_id) are skipped; a truncated last
 /// line is dropped; a run directory whose manifest fingerprint differs is refused.
+/// Sensors: each step renders what the agent asks for (Agent::needs().sensors), plus the semantic
+/// image on ObjectNav episodes (First Target Observation is measured on it).
+/// The line format is ResultRecord's (result_record.hpp); the stages of run_eval, each usable on
+/// its own, are in stages.hpp.
 #include <beyond/agents/agent.hpp>
 #include <beyond/core/io.hpp>
 #include <beyond/nav/agent.hpp>
 #include <beyond/render/camera.hpp>
+#include <beyond/task/episode.hpp>
 
 #include <cstdint>
 #include <functional>
@@ -68,13 +73,14 @@ struct SummaryRow {
 };
 
 struct EvalSummary {
-  std::vector<SummaryRow> rows;    ///< per (bin, category) sorted, then per bin "all", then all/all
-  int selected = 0;                ///< episodes of this run (after classes, shard, max)
-  int skipped = 0;                 ///< already in results.jsonl (resume)
-  int ran = 0;                     ///< run now
-  std::string task = "objectnav";  ///< "objectnav" or "pointnav"
-  long long steps = 0;             ///< agent steps (actions) of the episodes run now
-  double seconds = 0;              ///< wall time of run_eval
+  /// Sorted by (bin, category), each bin's "all" row after its categories, all/all last.
+  std::vector<SummaryRow> rows;
+  int selected = 0;  ///< episodes of this run (after classes, shard, max)
+  int skipped = 0;   ///< already in results.jsonl (resume)
+  int ran = 0;       ///< run now
+  EpisodeDataset::Task task = EpisodeDataset::Task::ObjectNav;  ///< to_json: "objectnav"/"pointnav"
+  long long steps = 0;  ///< agent steps (actions) of the episodes run now
+  double seconds = 0;   ///< wall time of run_eval
   /// Wall time in the episode loops: no scene loading and no ObjectNav fields (built before), but
   /// the PointNav fields (built on first use inside them).
   double episode_seconds = 0;
@@ -86,7 +92,9 @@ struct EvalSummary {
 /// @throws InputError / UsageError for bad inputs (unknown pipeline, missing scene, ...).
 EvalSummary run_eval(const EvalOptions& options);
 
-/// Reads RUN_DIR/results.jsonl (a truncated last line is ignored). Empty when missing.
+/// Reads RUN_DIR/results.jsonl as eval --resume does (read_result_records: a truncated last line
+/// is ignored, another bad line throws InputError naming the file and line), each line's JSON as
+/// written. Empty when missing.
 std::vector<ordered_json> read_results(const fs::path& results_file);
 
 /// The fnv1a64 hash of a dataset's files (relative path and bytes, in path order), as hex.

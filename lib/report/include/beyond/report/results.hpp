@@ -6,15 +6,18 @@
 /// Rules (every violation is an InputError naming the files):
 /// - A run folder must hold manifest.json; a folder with neither manifest nor results but with
 ///   run folders below it (one level) stands for those runs; no run at all is an error.
-/// - Every results line must be a JSON object with the measures of measures_to_json (see
-///   lib/task/measures.hpp) plus scene_id and episode_id; a corrupt line is an error naming
-///   file:line, or is skipped with a warning when RunLoadOptions::skip_bad_lines is set.
+/// - Every results line must be a ResultRecord (lib/eval/result_record.hpp: scene_id,
+///   episode_id and the measures of measures_to_json at least), read by read_result_lines as
+///   eval --resume reads it, except that a last line without '\n' is read too; a corrupt line is
+///   an error naming file:line, or is skipped with a warning when RunLoadOptions::skip_bad_lines
+///   is set.
 /// - Runs whose fingerprints are equal except for "shard" are one run; their episodes merge.
 /// - An episode is keyed by (pipeline, set, scene_id, episode_id). The same key twice is an
 ///   error: "duplicate" when the measures agree, "conflicting" when they differ.
 /// - One pipeline name stands for one configuration (fingerprint pipeline, sensor, agent), and
 ///   within one (pipeline, set) all runs must come from the same episode files (episodes_hash).
 #include <beyond/core/io.hpp>
+#include <beyond/eval/result_record.hpp>
 
 #include <string>
 #include <vector>
@@ -33,26 +36,16 @@ struct RunInfo {
   int skipped_lines = 0;   ///< bad lines skipped (--skip-bad-lines)
 };
 
-/// One result line.
-struct EpisodeRecord {
-  std::string pipeline;
+/// One result line (the ResultRecord, with category "-" where the line's is empty, as for
+/// PointNav) and where the report puts it. The line's bin_group (the episode spec's bin group,
+/// e.g. "distance" for Sets 0-2 and "full-range" for Set 3): decay factors compare sets of one
+/// group only.
+struct EpisodeRecord : ResultRecord {
+  std::string pipeline;  ///< the run's pipeline name; " (PointNav)" appended for PointNav lines
   std::string set;       ///< the line's "bin"; else the dataset folder name; else "-"
-  std::string category;  ///< the line's "category"; "-" when empty (PointNav)
   std::string scene;     ///< scene_name(scene_id): the file stem, used in tables
-  std::string scene_id, episode_id;
-  std::string task = "objectnav";  ///< the line's "task" when present
-  /// The line's "bin_group" (the episode spec's bin group, e.g. "distance" for Sets 0-2 and
-  /// "full-range" for Set 3); "" when absent. Decay factors compare sets of one group only.
-  std::string set_group;
-  bool valid = false;
-  std::string invalid_reason;
-  bool stop_called = false;
-  double success = 0, spl = 0, softspl = 0, distance_to_goal = 0, path_length = 0, d_init = 0;
-  int steps = 0, collisions = 0;
-  int fto = -1;
-  ordered_json trajectory;  ///< the line's "trajectory" object; null when absent
-  int run = -1;             ///< index into LoadedRuns::runs
-  int line = 0;             ///< 1-based line number in that run's results.jsonl
+  int run = -1;          ///< index into LoadedRuns::runs
+  int line = 0;          ///< 1-based line number in that run's results.jsonl
 };
 
 struct RunLoadOptions {
@@ -76,10 +69,5 @@ std::vector<fs::path> expand_run_dirs(const std::vector<fs::path>& args);
 
 /// Reads and merges the runs. @throws InputError (see the rules above).
 LoadedRuns load_runs(const std::vector<fs::path>& run_dirs, const RunLoadOptions& options = {});
-
-/// Parses one results line into `out` (pipeline, set, run and line are left to the caller
-/// except set, which takes the line's "bin"). Returns "" when fine, else what is wrong.
-std::string parse_result_line(const std::string& line, EpisodeRecord& out,
-                              bool keep_trajectory = true);
 
 }  // namespace beyond

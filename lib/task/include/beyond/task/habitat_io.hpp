@@ -14,9 +14,17 @@
 /// Unknown keys at every level are kept and written back in their original order.
 #include <beyond/task/episode.hpp>
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace beyond {
+
+/// The task's stable name, as result lines and options write it: "objectnav" / "pointnav"
+/// (task_name() gives the display form "ObjectNav" / "PointNav").
+const char* to_string(EpisodeDataset::Task task);
+/// Inverse of to_string(EpisodeDataset::Task); nullopt for any other text.
+std::optional<EpisodeDataset::Task> parse_task(std::string_view text);
 
 enum class DatasetLayout { Split, Content };
 

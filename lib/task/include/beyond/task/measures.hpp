@@ -16,7 +16,9 @@
 #include <beyond/nav/geodesic.hpp>
 #include <beyond/task/simulator.hpp>
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace beyond {
 
@@ -70,19 +72,32 @@ json to_json(const TaskConfig& c);
 /// wrong types, null or out-of-range values throw InputError(source, field, ...).
 TaskConfig task_config_from_json(const json& j, const std::string& source = "<json>");
 
+/// Why an episode is invalid. The string forms (to_string) are the "invalid_reason" values of
+/// the result lines and never change.
+enum class InvalidReason {
+  None,              ///< "": the episode is valid
+  NotReset,          ///< "not_reset": the task was never reset
+  NoGoal,            ///< "no_goal": ObjectNav: no goals entry or no view point; PointNav: no goal
+  GoalOffMesh,       ///< "goal_off_mesh": the PointNav goal is not on the navmesh
+  StartOffNavmesh,   ///< "start_off_navmesh": nothing in the snap box
+  StartOffGoalMesh,  ///< "start_off_goal_mesh": the start is not on the geodesic mesh
+  GoalUnreachable,   ///< "goal_unreachable": no goal on the start's island
+  DInitZero,         ///< "d_init_zero"
+  DInitNotFinite,    ///< "d_init_not_finite"
+};
+/// The stable string form (see InvalidReason); "" for None.
+const char* to_string(InvalidReason reason);
+/// Inverse of to_string(InvalidReason); nullopt for any other text.
+std::optional<InvalidReason> parse_invalid_reason(std::string_view text);
+
 /// The measures of one episode (at its end, or so far while it runs).
 struct EpisodeMeasures {
   bool valid = false;  ///< false: excluded from means (see invalid_reason)
-  /// "" when valid; otherwise one of "not_reset"; "no_goal" (ObjectNav: no goals entry or no view
-  /// point; PointNav: no goal); "goal_off_mesh" (PointNav goal not on the navmesh);
-  /// "start_off_navmesh" (nothing in the snap box); "start_off_goal_mesh" (the start is not on
-  /// the geodesic mesh); "goal_unreachable" (no goal on the start's island); "d_init_zero";
-  /// "d_init_not_finite".
-  std::string invalid_reason = "not_reset";
-  bool stop_called = false;       ///< the episode ended with STOP
-  double success = 0.0;           ///< 1 or 0
-  double spl = 0.0;               ///< [0, 1]
-  double softspl = 0.0;           ///< [0, 1]
+  InvalidReason invalid_reason = InvalidReason::NotReset;  ///< None when valid
+  bool stop_called = false;                                ///< the episode ended with STOP
+  double success = 0.0;                                    ///< 1 or 0
+  double spl = 0.0;                                        ///< [0, 1]
+  double softspl = 0.0;                                    ///< [0, 1]
   double distance_to_goal = 0.0;  ///< d_T (m), finite; see distance_to_goal_status
   /// Status of the query at the end position. Not Ok (a round-off at a mesh border can put the
   /// position just outside the geodesic mesh's tolerances): distance_to_goal then holds the last
@@ -93,15 +108,28 @@ struct EpisodeMeasures {
   int collisions = 0;        ///< MOVE_FORWARD steps that collided
   double d_init = 0.0;       ///< distance to goal at reset on the navmesh in use (m)
   int fto = -1;              ///< first step index with the target visible; -1 never
+
+  /// Every field equal (numbers compared exactly).
+  bool operator==(const EpisodeMeasures& o) const;
+  bool operator!=(const EpisodeMeasures& o) const { return !(*this == o); }
 };
 
 /// "ok", "unreachable", "off_mesh".
 const char* to_string(GeodesicResult::Status s);
+/// Inverse of to_string(GeodesicResult::Status); nullopt for any other text.
+std::optional<GeodesicResult::Status> parse_geodesic_status(std::string_view text);
 
 /// Fixed keys in a fixed order: valid, invalid_reason, stop_called, success, spl, softspl,
 /// distance_to_goal, distance_to_goal_status, path_length, steps, collisions, d_init, fto.
 /// Every number is finite.
 ordered_json measures_to_json(const EpisodeMeasures& m);
+/// The inverse of measures_to_json: reads those keys of `j` (other keys are ignored) into `out`.
+/// Required: valid (a boolean); success (0 or 1), spl, softspl, distance_to_goal, path_length,
+/// d_init (finite numbers); steps, collisions, fto (integers). Optional, for lines written by
+/// hand: invalid_reason (absent: None), stop_called (false), distance_to_goal_status ("ok").
+/// Returns "" when fine, else what is wrong, e.g. "missing \"spl\"" or "\"invalid_reason\" is
+/// not a known reason (\"nope\")".
+std::string measures_from_json(const ordered_json& j, EpisodeMeasures& out);
 
 /// success · d_init / max(d_init, p); 0 unless d_init > 0 and every input is finite.
 double spl_value(bool success, double d_init, double path_length);

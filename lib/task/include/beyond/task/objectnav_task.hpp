@@ -144,8 +144,8 @@ class NavTask {
 
  protected:
   NavTask(const NavMesh& navmesh, const TaskConfig& config);
-  /// Sets up the goal of `episode`; returns "" or an invalid_reason ("no_goal").
-  virtual std::string prepare(const Episode& episode) = 0;
+  /// Sets up the goal of `episode`; returns InvalidReason::None or why it cannot be run (NoGoal).
+  virtual InvalidReason prepare(const Episode& episode) = 0;
   /// Distance from p to the goal; Unreachable when no goal is set.
   virtual GeodesicResult goal_distance(const Vec3f& p) const = 0;
   /// ObjectRadius: the smallest body_to_box_distance from p to a goal object; nullopt when none.
@@ -169,7 +169,7 @@ class NavTask {
   double path_length_ = 0.0;
   StepResult last_;
   AgentState start_;
-  std::string invalid_reason_ = "not_reset";
+  InvalidReason invalid_reason_ = InvalidReason::NotReset;
   double d_init_ = 0.0;
   GeodesicResult current_;         ///< distance at the current position
   double last_ok_distance_ = 0.0;  ///< the latest Ok distance along the trajectory
@@ -188,7 +188,7 @@ class ObjectNavTask : public NavTask {
   const GoalField* goal() const { return goal_.get(); }
 
  protected:
-  std::string prepare(const Episode& episode) override;
+  InvalidReason prepare(const Episode& episode) override;
   GeodesicResult goal_distance(const Vec3f& p) const override;
   std::optional<double> object_distance(const Vec3f& p) const override;
 
@@ -246,7 +246,7 @@ class PointNavTask : public NavTask {
   const std::optional<Vec3f>& goal_point() const { return goal_point_; }
 
  protected:
-  std::string prepare(const Episode& episode) override;
+  InvalidReason prepare(const Episode& episode) override;
   GeodesicResult goal_distance(const Vec3f& p) const override;
   std::optional<double> object_distance(const Vec3f& p) const override;
   double episode_success_distance() const override;
