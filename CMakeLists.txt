@@ -28,6 +28,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 # beyond_module(<name> DEPS <targets...> [WHOLE_ARCHIVE]): a static library from
 # lib/<name>/src/*.cpp with public headers under lib/<name>/include/beyond/<name>/.
@@ -43,19 +45,43 @@ function(beyond_module name)
   add_library(beyond_${name} STATIC ${srcs})
   if(M_WHOLE_ARCHIVE)
     add_library(beyond_${name}_whole INTERFACE)
-    target_link_libraries(beyond_${name}_whole INTERFACE
-                          "$<LINK_LIBRARY:WHOLE_ARCHIVE,beyond_${name}>")
+    target_link_libraries(
+      beyond_${name}_whole INTERFACE
+      "$<BUILD_INTERFACE:$<LINK_LIBRARY:WHOLE_ARCHIVE,beyond_${name}>>"
+      "$<INSTALL_INTERFACE:$<LINK_LIBRARY:WHOLE_ARCHIVE,beyond::${name}_objects>>")
     add_library(beyond::${name} ALIAS beyond_${name}_whole)
+    # Installed: beyond::<name> is the whole-archive link, beyond::<name>_objects the archive.
+    set_target_properties(beyond_${name}_whole PROPERTIES EXPORT_NAME ${name})
+    set_target_properties(beyond_${name} PROPERTIES EXPORT_NAME ${name}_objects)
+    install(TARGETS beyond_${name}_whole EXPORT beyondTargets)
   else()
     add_library(beyond::${name} ALIAS beyond_${name})
+    set_target_properties(beyond_${name} PROPERTIES EXPORT_NAME ${name})
   endif()
-  target_include_directories(beyond_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(beyond_${name} PUBLIC
+                             $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(beyond_${name} PRIVATE ${BEYOND_WARNINGS})
   target_link_libraries(beyond_${name} PUBLIC ${M_DEPS})
+  install(TARGETS beyond_${name} EXPORT beyondTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
 add_subdirectory(lib)
 add_subdirectory(cli)
+
+# The C++ package: `make install PREFIX=...` installs the headers, the static libraries and
+# lib/cmake/beyond, so that find_package(beyond) + target_link_libraries(x beyond::eval) works
+# (examples/custom_agent is such a consumer).
+install(EXPORT beyondTargets NAMESPACE beyond:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beyond)
+configure_package_config_file(cmake/beyondConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/beyondConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beyond)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/beyondConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/beyondConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/beyondConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beyond)
 
 if(BEYOND_BUILD_TESTS)
   enable_testing()

@@ -10,7 +10,7 @@ DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-de
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
             libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev
 
-.PHONY: all deps build test demo bench format clean
+.PHONY: all deps build test demo bench format clean install
 
 all: build
 
@@ -62,6 +62,11 @@ demo: build
 	done; done
 	$(BEYOND) report --runs runs/demo --out reports/demo --thresholds reports/demo-thresholds.json
 	@echo "report: reports/demo/index.html"
+
+# The C++ package (headers, static libraries, lib/cmake/beyond, the beyond binary) under PREFIX.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 bench: build
 	@ls $(BUILD)/bench/bench_* >/dev/null 2>&1 && for b in $(BUILD)/bench/bench_*; do $$b; done || echo "no benchmarks built"

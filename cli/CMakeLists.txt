@@ -2,6 +2,15 @@ file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(beyond ${cli_srcs})
 target_compile_options(beyond PRIVATE ${BEYOND_WARNINGS})
 target_compile_definitions(beyond PRIVATE BEYOND_VERSION="${PROJECT_VERSION}")
+# The git revision, rewritten at every build (only when it changed, so nothing rebuilds).
+set(revision_header ${CMAKE_CURRENT_BINARY_DIR}/generated/beyond_revision.hpp)
+add_custom_target(beyond_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${revision_header}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_revision.cmake
+  BYPRODUCTS ${revision_header}
+  COMMENT "Recording the git revision")
+add_dependencies(beyond beyond_revision)
+target_include_directories(beyond PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Link every module that exists.
 foreach(module core scene nav render task episodes mapping agents learn eval report)
   if(TARGET beyond_${module})
@@ -10,3 +19,4 @@ foreach(module core scene nav render task episodes mapping agents learn eval rep
 endforeach()
 target_link_libraries(beyond PRIVATE CLI11::CLI11)
 set_target_properties(beyond PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS beyond RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,6 @@
 // beyond eval: run a pipeline over ObjectNav or PointNav episodes; results JSONL + manifest in
 // RUN_DIR. Also lists the built-in pipelines and describes one (modules and parameters).
+#include "beyond_revision.hpp"
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
@@ -106,7 +107,7 @@ int run(const Options& a) {
   o.shard = parse_shard(a.shard);
   o.max_episodes = a.max_episodes;
   o.seed = a.seed;
-  o.tool_version = BEYOND_VERSION;
+  o.tool_version = std::string(BEYOND_VERSION) + " (git " + BEYOND_REVISION + ")";
   if (!a.record.empty()) {
     if (a.record != "trajectories")
       throw UsageError("--record: unknown value \"" + a.record + "\" (valid: trajectories)");

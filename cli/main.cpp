@@ -1,5 +1,6 @@
 // beyond: batch evaluation toolkit for object-goal navigation. Thin entry point: parses the
 // command line, runs one subcommand, and maps errors to one line on stderr and an exit code.
+#include "beyond_revision.hpp"
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
@@ -36,7 +37,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 ok; 1 a threshold verdict failed (report --thresholds); 2 bad input or "
       "usage (one line naming the file and the field); 3 a runtime failure.");
-  app.set_version_flag("--version", std::string("beyond ") + BEYOND_VERSION);
+  app.set_version_flag("--version",
+                       std::string("beyond ") + BEYOND_VERSION + " (git " + BEYOND_REVISION + ")");
   bool quiet = false, verbose = false;
   app.add_flag("-q,--quiet", quiet, "Print errors only");
   app.add_flag("-v,--verbose", verbose, "Print debug messages");
@@ -49,6 +51,11 @@ int main(int argc, char** argv) {
     subs.emplace_back(sub, e.setup(*sub));
   }
 
+  // No arguments: the subcommands, as --help shows them.
+  if (argc <= 1) {
+    std::fputs(app.help().c_str(), stdout);
+    return kExitOk;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -32,3 +32,9 @@ endforeach()
 add_test(NAME ci_gate COMMAND bash ${CMAKE_SOURCE_DIR}/.ci/gate.sh $<TARGET_FILE:beyond>
                               ${CMAKE_BINARY_DIR}/ci_gate)
 set_tests_properties(ci_gate PROPERTIES TIMEOUT 1200)
+
+# The C++ package: install into a fresh prefix, build examples/custom_agent against it with
+# find_package(beyond), evaluate its own registered agent (.ci/package_test.sh).
+add_test(NAME package_consumer COMMAND bash ${CMAKE_SOURCE_DIR}/.ci/package_test.sh
+                                       ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/package_test)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 900)
