@@ -10,7 +10,7 @@ DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-de
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
             libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev
 
-.PHONY: all deps build test demo bench format clean install
+.PHONY: all deps build test test-slurm demo bench format clean install
 
 all: build
 
@@ -34,6 +34,11 @@ build: deps $(BUILD)/CMakeCache.txt
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# beyond slurm on a real one-node Slurm on localhost (installs slurm-wlm + munge when missing;
+# needs root to start the daemons, and says so and skips without it).
+test-slurm: build
+	bash .ci/slurm_test.sh $(BEYOND) $(BUILD)/slurm_test
 
 # What `make demo` evaluates: the baselines on all 512 episodes of each ObjectNav set, the
 # map-based pipelines (slower: planning on their own maps) on DEMO_MAP_EPISODES of them, spread
