@@ -186,3 +186,15 @@ TEST(CliEval, UserPresetComposesFrontierExplorationWithTheOracleFollower) {
   EXPECT_NE(refused.err.find("privileged"), std::string::npos) << refused.err;
   EXPECT_FALSE(fs::exists(w / "runs/ungranted/results.jsonl"));
 }
+
+TEST(CliEval, NoArgumentsListsTheSubcommandsAndVersionNamesTheRevision) {
+  const Outcome none = cli("");
+  EXPECT_EQ(none.rc, kExitOk);
+  for (const char* sub : {"eval", "gen-episodes", "gen-scenes", "report", "slurm"})
+    EXPECT_NE(none.out.find(std::string("  ") + sub + " "), std::string::npos) << sub;
+  EXPECT_NE(none.out.find("Exit codes"), std::string::npos);
+  const Outcome v = cli("--version");
+  EXPECT_EQ(v.rc, kExitOk);
+  EXPECT_EQ(v.out.rfind("beyond 0.", 0), 0u) << v.out;
+  EXPECT_NE(v.out.find("(git "), std::string::npos) << v.out;
+}
