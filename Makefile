@@ -5,10 +5,12 @@ BEYOND   := $(BUILD)/bin/beyond
 SEED     ?= 1
 CMAKE_FLAGS ?=
 
-# Debian packages the build needs (headers + libraries + tools).
+# Debian packages the build needs (headers + libraries + tools); python3 + python3-numpy for the
+# external agents' Python client (python/beyond_agent.py) and its tests.
 DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev \
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
-            libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev
+            libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev \
+            python3 python3-numpy
 
 .PHONY: all deps build test test-slurm demo bench format clean install
 

@@ -17,6 +17,7 @@ struct Options {
   std::string episodes, pipeline, out, scenes_dir = "datasets", shard = "0/1", classes,
                                        sensor = "fast", body = "habitat-mp3d-2020", agent,
                                        cache = ".cache/navmesh", record, describe;
+  std::string agent_cmd;  ///< --agent-cmd: params.command of an external pipeline
   int threads = 0;
   int max_episodes = 0;
   bool resume = false;
@@ -31,6 +32,28 @@ std::string body_preset(const Options& o) {
   if (o.body_given) throw beyond::UsageError("--agent is the old name of --body: give only --body");
   beyond::log_warn("--agent is deprecated; use --body");
   return o.agent;
+}
+
+/// The preset `name`, with --agent-cmd as its params.command (external pipelines only).
+beyond::PipelinePreset pipeline_of(const std::string& name, const std::string& agent_cmd,
+                                   bool need_command) {
+  using namespace beyond;
+  PipelinePreset p = resolve_pipeline(name);
+  if (!agent_cmd.empty()) {
+    if (p.agent != "external")
+      throw UsageError(
+          "--agent-cmd is for external pipelines (--pipeline external, or a preset "
+          "extending it), not " +
+          name + " (agent " + p.agent + ")");
+    p.params["command"] = agent_cmd;
+  }
+  const bool has_command = p.params.contains("command") && p.params["command"].is_string() &&
+                           !p.params["command"].get<std::string>().empty();
+  if (need_command && p.agent == "external" && !has_command)
+    throw UsageError("pipeline " + name +
+                     ": an external agent needs its command: --agent-cmd CMD (or params.command "
+                     "in a preset file)");
+  return p;
 }
 
 int list_pipelines(bool as_json) {
@@ -67,9 +90,9 @@ void print_params(const beyond::ordered_json& params, const std::string& indent)
   }
 }
 
-int describe(const std::string& name, bool as_json) {
+int describe(const std::string& name, const std::string& agent_cmd, bool as_json) {
   using namespace beyond;
-  const ordered_json d = describe_pipeline(resolve_pipeline(name));
+  const ordered_json d = describe_pipeline(pipeline_of(name, agent_cmd, false));
   if (as_json) {
     std::cout << d.dump(2) << "\n";
     return kExitOk;
@@ -89,7 +112,7 @@ int describe(const std::string& name, bool as_json) {
 int run(const Options& a) {
   using namespace beyond;
   if (a.list) return list_pipelines(a.json_out);
-  if (!a.describe.empty()) return describe(a.describe, a.json_out);
+  if (!a.describe.empty()) return describe(a.describe, a.agent_cmd, a.json_out);
   for (const auto& [flag, value] :
        {std::make_pair("--episodes", &a.episodes), std::make_pair("--pipeline", &a.pipeline),
         std::make_pair("--out", &a.out)})
@@ -98,7 +121,7 @@ int run(const Options& a) {
   o.episodes = a.episodes;
   o.scenes_dir = a.scenes_dir;
   o.out_dir = a.out;
-  o.pipeline = resolve_pipeline(a.pipeline);
+  o.pipeline = pipeline_of(a.pipeline, a.agent_cmd, true);
   o.sensor = sensor_preset(a.sensor);
   o.agent = agent_preset(body_preset(a));
   o.cache_dir = a.cache;
@@ -134,6 +157,9 @@ beyond::cli::Runner setup(CLI::App& sub) {
                  "Pipeline (required): a built-in preset (see --list-pipelines) or a preset "
                  "JSON file (lib/agents/PRESETS.md)");
   sub.add_option("--out", o->out, "Run folder (results.jsonl, manifest.json) (required)");
+  sub.add_option("--agent-cmd", o->agent_cmd,
+                 "External pipelines: the agent's command line, run by /bin/sh -c, one process "
+                 "per worker (docs/agent-protocol.md)");
   sub.add_flag("--list-pipelines", o->list, "List the built-in pipelines and exit");
   sub.add_option("--describe", o->describe,
                  "Print a pipeline's modules and parameters (defaults, ranges) and exit");

@@ -123,7 +123,7 @@ TEST(PipelinePresets, RegistryListsEveryRoleAndItsParameters) {
   std::map<std::string, std::set<std::string>> by_role;
   for (const ModuleInfo* m : registered_modules()) by_role[m->role].insert(m->name);
   const std::map<std::string, std::set<std::string>> expected = {
-      {"agent", {"forward-only", "modular", "oracle", "random"}},
+      {"agent", {"external", "forward-only", "modular", "oracle", "random"}},
       {"perception", {"gt", "noisy"}},
       {"depth", {"gt", "kinect"}},
       {"localisation", {"gt", "odometry"}},

@@ -32,21 +32,11 @@ int lines(const std::string& s) {
   return n;
 }
 
-/// A generated house with Sets 0-2 (1 episode per class and set).
+/// The generated house and its Sets 0-2 (1 episode per class and set: 8 per set).
 const fs::path& episodes() {
   static const fs::path e = [] {
-    const fs::path& w = work();
-    const std::string spec = std::string(BEYOND_FIXTURES) + "/golden/spec.json";
-    EXPECT_EQ(cli("-q gen-scenes --out " + (w / "datasets/demo").string() +
-                  " --count 2 --train 1 --seed 1")
-                  .rc,
-              0);
-    EXPECT_EQ(
-        cli("-q gen-episodes --scenes " + (w / "datasets/demo").string() + " --split test --spec " +
-            spec + " --out " + (w / "episodes").string() + " --cache " + (w / "cache").string())
-            .rc,
-        0);
-    return w / "episodes";
+    EXPECT_TRUE(test::make_small_episode_set(work()));
+    return work() / "episodes";
   }();
   return e;
 }
@@ -71,8 +61,8 @@ TEST(CliEval, ListAndDescribePipelines) {
   const json j = json::parse(list.out);
   std::vector<std::string> names;
   for (const auto& p : j) names.push_back(p["name"].get<std::string>());
-  const std::vector<std::string> expected = {"beyond-oracle", "exchangeable", "forward-only",
-                                             "frontier",      "oracle",       "random"};
+  const std::vector<std::string> expected = {
+      "beyond-oracle", "exchangeable", "external", "forward-only", "frontier", "oracle", "random"};
   EXPECT_EQ(names, expected);
   const Outcome d = cli("eval --describe exchangeable --json");
   ASSERT_EQ(d.rc, kExitOk) << d.err;

@@ -32,4 +32,20 @@ inline CliResult run_beyond(const std::string& args, const fs::path& work) {
           read_file(work / "err")};
 }
 
+/// Under `work`: one generated house (datasets/demo, seed 1) and its Sets 0-2 of the golden spec
+/// (tests/fixtures/golden/spec.json: 1 episode per class and set, 8 per set) in episodes/, with
+/// the navmesh cache in cache/. Returns false when a command failed.
+inline bool make_small_episode_set(const fs::path& work) {
+  const std::string spec = std::string(BEYOND_FIXTURES) + "/golden/spec.json";
+  return run_beyond("-q gen-scenes --out " + (work / "datasets/demo").string() +
+                        " --count 2 --train 1 --seed 1",
+                    work)
+                 .rc == 0 &&
+         run_beyond("-q gen-episodes --scenes " + (work / "datasets/demo").string() +
+                        " --split test --spec " + spec + " --out " + (work / "episodes").string() +
+                        " --cache " + (work / "cache").string(),
+                    work)
+                 .rc == 0;
+}
+
 }  // namespace beyond::test

@@ -535,7 +535,16 @@ TEST(Geodesic, MessyInputIsCleanedNotRejected) {
                  Vec3i(0, 5, 1) /*zero area*/, Vec3i(1, 1, 2) /*repeated index*/};
   const GeodesicField field(m, {at(0.1, 0.1)});
   EXPECT_EQ(field.num_components(), 1);
-  EXPECT_EQ(field.locator().mesh().triangles.size(), 2u);
+  // The square's two triangles, the one holding the source split into three at it.
+  const TriMesh& clean = field.locator().mesh();
+  EXPECT_EQ(clean.triangles.size(), 4u);
+  double area = 0;
+  for (const Vec3i& t : clean.triangles) {
+    const Vec3d a = clean.positions[t[0]].cast<double>(), b = clean.positions[t[1]].cast<double>(),
+                c = clean.positions[t[2]].cast<double>();
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  EXPECT_NEAR(area, 1.0, 1e-6);
   const GeodesicResult r = field.distance(at(0.9, 0.9));
   ASSERT_TRUE(r.ok());
   EXPECT_NEAR(r.distance, 0.8 * std::sqrt(2.0), kTol);

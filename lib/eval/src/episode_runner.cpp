@@ -44,6 +44,12 @@ EpisodeInfo episode_info(const NavTask& task, const EvalScene& scene, const Eval
   info.success_distance = task.success_distance();
   info.semantic_labels = &scene.look->categories();
   info.target_labels = std::move(is_target);
+  if (ctx.task == EpisodeDataset::Task::ObjectNav) {
+    const int64_t* id =
+        ctx.category_ids != nullptr ? ctx.category_ids->find(ep.object_category) : nullptr;
+    const GoalCategory* goal = ctx.table.find(ep.object_category);
+    info.target_category_id = id != nullptr ? *id : goal != nullptr ? goal->task_id : -1;
+  }
   return info;
 }
 
@@ -68,6 +74,15 @@ ResultRecord record_of(const Episode& ep, EpisodeDataset::Task task, const Episo
   }
   r.measures = m;
   return r;
+}
+
+/// An episode the agent failed (AgentFailure): invalid, with the failure's message.
+void mark_agent_failed(ResultRecord& r, const std::string& what) {
+  EpisodeMeasures& m = r.measures;
+  m.valid = false;
+  m.invalid_reason = InvalidReason::AgentFailed;
+  m.success = m.spl = m.softspl = m.distance_to_goal = m.d_init = 0.0;
+  r.agent_error = what;
 }
 
 /// Steps the agent until the episode ends (after a valid reset).
@@ -102,9 +117,11 @@ void run_steps(EvalWorker& w, const EvalScene& scene, const EvalContext& ctx, co
 
 }  // namespace
 
-EvalContext::EvalContext(const EvalOptions& o, EpisodeDataset::Task t)
+EvalContext::EvalContext(const EvalOptions& o, EpisodeDataset::Task t,
+                         const OrderedMap<int64_t>* ids)
     : options(o),
       task(t),
+      category_ids(ids),
       config(t == EpisodeDataset::Task::PointNav ? TaskConfig::pointnav()
                                                  : TaskConfig::objectnav()),
       camera(o.sensor) {}
@@ -168,11 +185,17 @@ ResultRecord run_episode(EvalWorker& w, const EvalScene& scene, const EvalContex
   if (o.record_trajectories) traj.emplace();
   const bool valid = task.reset(ep);
   if (traj) traj->add_state(task.state());
+  std::optional<std::string> agent_error;
   if (valid) {
-    w.agent->reset(episode_info(task, scene, ctx, ep, is_target), derive_seed(o.seed, key));
-    run_steps(w, scene, ctx, ep, is_target, traj);
+    try {
+      w.agent->reset(episode_info(task, scene, ctx, ep, is_target), derive_seed(o.seed, key));
+      run_steps(w, scene, ctx, ep, is_target, traj);
+    } catch (const AgentFailure& e) {
+      agent_error = e.what();
+    }
   }
   ResultRecord r = record_of(ep, ctx.task, task.measures());
+  if (agent_error) mark_agent_failed(r, *agent_error);
   r.trajectory = std::move(traj);
   return r;
 }

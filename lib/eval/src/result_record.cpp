@@ -73,6 +73,12 @@ std::string header_from_json(const ordered_json& j, ResultRecord& r) {
     if (!(e = get_text(j, "bin_group", group, false)).empty()) return e;
     r.bin_group = group;
   }
+  const auto err = j.find("agent_error");
+  if (err != j.end() && !err->is_null()) {
+    std::string text;
+    if (!(e = get_text(j, "agent_error", text, false)).empty()) return e;
+    r.agent_error = text;
+  }
   return "";
 }
 
@@ -108,7 +114,10 @@ ordered_json ResultRecord::to_json() const {
   // distance compares consecutive bins of one group only.
   if (bin_group) j["bin_group"] = *bin_group;
   const ordered_json m = measures_to_json(measures);
-  for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
+  for (auto it = m.begin(); it != m.end(); ++it) {
+    j[it.key()] = it.value();
+    if (agent_error && it.key() == "invalid_reason") j["agent_error"] = *agent_error;
+  }
   if (trajectory) j["trajectory"] = beyond::to_json(*trajectory);
   return j;
 }
@@ -142,7 +151,7 @@ ResultRecord ResultRecord::from_json(const ordered_json& j, const std::string& f
 bool ResultRecord::operator==(const ResultRecord& o) const {
   return scene_id == o.scene_id && episode_id == o.episode_id && task == o.task &&
          category == o.category && bin == o.bin && bin_group == o.bin_group &&
-         measures == o.measures && trajectory == o.trajectory;
+         measures == o.measures && agent_error == o.agent_error && trajectory == o.trajectory;
 }
 
 std::string parse_result_line(std::string_view text, ResultRecord& out, bool keep_trajectory) {

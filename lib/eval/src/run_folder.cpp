@@ -1,4 +1,5 @@
 // The run folder: fingerprint, resume, manifest and the appended results (stages.hpp).
+#include <beyond/agents/external.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/eval/stages.hpp>
 
@@ -49,16 +50,19 @@ KeptLines check_run_folder(const EvalOptions& o, const json& fingerprint) {
   return kept;
 }
 
-ordered_json manifest_of(const EvalOptions& o, const json& fingerprint) {
+ordered_json manifest_of(const EvalOptions& o, const json& fingerprint,
+                         const std::string& agent_name) {
   ordered_json manifest;
   manifest["tool"] = "beyond eval";
   manifest["tool_version"] = o.tool_version;
   manifest["host"] = host_name();
-  // The name reports group by: a built-in preset's name, or a preset file's stem.
+  // The name reports group by: a preset file's stem, else the name an external agent announced
+  // ("external:<name>"), else the built-in preset's name.
   std::error_code ec;
   const fs::path src(o.pipeline.source);
-  manifest["pipeline_name"] =
-      fs::is_regular_file(src, ec) ? src.stem().string() : o.pipeline.source;
+  manifest["pipeline_name"] = fs::is_regular_file(src, ec) ? src.stem().string()
+                              : !agent_name.empty()        ? agent_name
+                                                           : o.pipeline.source;
   manifest["episodes"] = o.episodes.string();
   manifest["scenes_dir"] = o.scenes_dir.string();
   manifest["fingerprint"] = fingerprint;
@@ -109,13 +113,20 @@ void ResultStore::finish() {
   if (!out_) throw Error("writing " + file_.string() + " failed");
 }
 
-std::unique_ptr<ResultStore> open_run_folder(const EvalOptions& o, const json& fingerprint) {
+std::unique_ptr<ResultStore> open_run_folder(const EvalOptions& o, const json& fingerprint,
+                                             const std::string& agent_name) {
   KeptLines kept = check_run_folder(o, fingerprint);
   const fs::path results_file = o.out_dir / "results.jsonl";
-  write_json(o.out_dir / "manifest.json", manifest_of(o, fingerprint));
+  write_json(o.out_dir / "manifest.json", manifest_of(o, fingerprint, agent_name));
   // Only the complete lines (drops a truncated tail) before appending.
   write_file_atomic(results_file, kept.bytes);
   return std::make_unique<ResultStore>(results_file, std::move(kept.records));
+}
+
+std::string run_agent_name(const Agent& agent) {
+  const auto* external = dynamic_cast<const ExternalAgent*>(&agent);
+  if (external == nullptr || external->announced_name().empty()) return "";
+  return "external:" + external->announced_name();
 }
 
 }  // namespace beyond

@@ -182,19 +182,20 @@ EvalSummary run_eval(const EvalOptions& o) {
   if (o.out_dir.empty()) throw UsageError("--out is required");
   if (o.max_episodes < 0) throw UsageError("--max-episodes must be >= 0");
   o.sensor.validate("--sensor");
-  // The pipeline first: an agent that needs privileged information must be granted it.
-  (void)make_eval_agent(o);
+  // The pipeline first: an agent that needs privileged information must be granted it (an
+  // external agent is started and says hello here, and may name the run).
+  const std::string agent_name = run_agent_name(*make_eval_agent(o));
   const EpisodeDataset dataset = read_dataset(o.episodes);
   const std::vector<const Episode*> selected =
       select_episodes(dataset, o.classes, o.shard, o.max_episodes);
   // Scenes must exist before anything is written.
   std::vector<SceneJob> jobs = plan_scenes(selected, o.episodes, o.scenes_dir);
   const std::unique_ptr<ResultStore> store =
-      open_run_folder(o, eval_fingerprint(o, dataset_hash(o.episodes)));
+      open_run_folder(o, eval_fingerprint(o, dataset_hash(o.episodes)), agent_name);
   const int skipped = skip_done(jobs, *store);
   const int todo = static_cast<int>(selected.size()) - skipped;
 
-  const EvalContext ctx(o, dataset.task);
+  const EvalContext ctx(o, dataset.task, &dataset.category_to_task_category_id);
   RunProgress progress(o, todo);
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   for (auto& job : jobs)

@@ -2,10 +2,13 @@
 #include <beyond/core/error.hpp>
 #include <beyond/nav/geodesic.hpp>
 
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_shortest_path.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -13,6 +16,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <set>
 #include <string>
@@ -50,17 +54,168 @@ double area3(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
   return 0.5 * (b - a).cross(c - a).norm();
 }
 
-/// Weights to seed a source with. A source on an edge (exactly one zero weight) is moved 1e-7
-/// of the way into its triangle (well under a micrometre): CGAL 5.5's edge-source code mirrors
-/// the source along the edge (expand_edge_root passes the source vertex's weight where
-/// face_location() expects the target's), so edge sources are avoided altogether. Vertex and
-/// interior sources are exact.
-Vec3d seed_weights(Vec3d w) {
-  const int zeros = (w.array() == 0.0).count();
-  if (zeros != 1) return w;
-  constexpr double kInset = 1e-7;
-  for (int k = 0; k < 3; ++k) w[k] = std::max(w[k], kInset);
-  return w / w.sum();
+constexpr double kSourceSnap = 1e-5;  // m: a source this close to a vertex or an edge is put on it
+
+using Epeck = CGAL::Exact_predicates_exact_constructions_kernel;
+using FaceDt = CGAL::Delaunay_triangulation_2<
+    Epeck,
+    CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_with_info_2<int, Epeck>>>;
+
+/// The cleaned mesh with every located source inserted as a vertex (see refine_with_sources()).
+struct RefinedMesh {
+  std::vector<Vec3d> positions;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<int> source_vertex;  // per source: its vertex, -1 when unlocated
+};
+
+/// Inserts the located sources into the mesh as vertices, so that CGAL only ever sees vertex
+/// sources. Why: CGAL 5.5 roots a source inside a face (or on an edge) as cones whose entry edge
+/// is an edge of that face, and settles which cone keeps the angle at the opposite vertex by the
+/// "one angle, one split" rule: the cone farther from the vertex loses the side of the closer
+/// cone's ray. The rule assumes both cones enter the face through that edge; a face source lies
+/// inside the face, so the losing cone (another source in the same face, or a window of another
+/// source entering the face) loses points it is in fact the closest to, and the field there is
+/// too long (issue 19: +0.081 m on a 5.7 m episode of the demo house). Vertex sources and the
+/// pseudo-sources at saddle and border vertices sit on the entry edge, where the rule is exact.
+///
+/// A source within kSourceSnap of a vertex becomes that vertex; within kSourceSnap of an edge, a
+/// point on the edge (both faces beside it are split there); otherwise a point inside its face.
+/// Each face that receives points is replaced by the Delaunay triangulation of its corners and
+/// points in its own plane (exact constructions, so points on an edge stay exactly on it and no
+/// flat triangle appears); orientation is kept.
+RefinedMesh refine_with_sources(const std::vector<Vec3d>& pos,
+                                const std::vector<std::array<int, 3>>& tris,
+                                const std::vector<std::optional<MeshLocation>>& locs) {
+  RefinedMesh r;
+  r.positions = pos;
+  r.source_vertex.assign(locs.size(), -1);
+  // Undirected edge (lo, hi) -> (parameter from lo, source) and face -> (weights, source).
+  std::map<std::pair<int, int>, std::vector<std::pair<double, int>>> on_edge;
+  std::map<int, std::vector<std::pair<Vec3d, int>>> in_face;
+  for (std::size_t i = 0; i < locs.size(); ++i) {
+    if (!locs[i]) continue;
+    const std::array<int, 3>& t = tris[static_cast<std::size_t>(locs[i]->triangle)];
+    const Vec3d& w = locs[i]->barycentric;
+    const Vec3d c[3] = {pos[t[0]], pos[t[1]], pos[t[2]]};
+    const Vec3d p = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+    int corner = -1;
+    double best = kSourceSnap;
+    for (int k = 0; k < 3; ++k) {
+      const double d = (p - c[k]).norm();
+      if (d <= best) {
+        best = d;
+        corner = k;
+      }
+    }
+    if (corner >= 0) {
+      r.source_vertex[i] = t[corner];
+      continue;
+    }
+    int edge = -1;
+    double edge_s = 0.0;
+    best = kSourceSnap;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3d ab = c[(k + 1) % 3] - c[k];
+      const double s = (p - c[k]).dot(ab) / ab.squaredNorm();
+      if (!(s > 0.0 && s < 1.0)) continue;
+      const double d = (c[k] + s * ab - p).norm();
+      if (d <= best) {
+        best = d;
+        edge = k;
+        edge_s = s;
+      }
+    }
+    if (edge >= 0) {
+      const int a = t[edge], b = t[(edge + 1) % 3];
+      on_edge[{std::min(a, b), std::max(a, b)}].emplace_back(a < b ? edge_s : 1.0 - edge_s,
+                                                             static_cast<int>(i));
+      continue;
+    }
+    in_face[locs[i]->triangle].emplace_back(w, static_cast<int>(i));
+  }
+
+  // New vertices on edges, merged where closer than kSourceSnap (sorted by parameter).
+  std::map<std::pair<int, int>, std::vector<std::pair<double, int>>> edge_vertices;
+  for (auto& [key, pts] : on_edge) {
+    std::sort(pts.begin(), pts.end());
+    const Vec3d a = pos[key.first], b = pos[key.second];
+    const double len = (b - a).norm();
+    std::vector<std::pair<double, int>>& out = edge_vertices[key];
+    for (const auto& [s, src] : pts) {
+      if (s * len <= kSourceSnap || (1.0 - s) * len <= kSourceSnap) {  // at an end after all
+        r.source_vertex[static_cast<std::size_t>(src)] = s < 0.5 ? key.first : key.second;
+        continue;
+      }
+      if (out.empty() || (s - out.back().first) * len > kSourceSnap) {
+        out.emplace_back(s, static_cast<int>(r.positions.size()));
+        r.positions.push_back(a + s * (b - a));
+      }
+      r.source_vertex[static_cast<std::size_t>(src)] = out.back().second;
+    }
+  }
+
+  auto edge_points = [&](int a, int b) {  // vertices on edge a -> b, in that order, as (s, id)
+    std::vector<std::pair<double, int>> out;
+    const auto it = edge_vertices.find({std::min(a, b), std::max(a, b)});
+    if (it == edge_vertices.end()) return out;
+    for (const auto& [s, id] : it->second) out.emplace_back(a < b ? s : 1.0 - s, id);
+    if (a > b) std::reverse(out.begin(), out.end());
+    return out;
+  };
+
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    const std::array<int, 3>& t = tris[f];
+    const auto face_it = in_face.find(static_cast<int>(f));
+    const bool has_edge_points = !edge_points(t[0], t[1]).empty() ||
+                                 !edge_points(t[1], t[2]).empty() ||
+                                 !edge_points(t[2], t[0]).empty();
+    if (face_it == in_face.end() && !has_edge_points) {
+      r.triangles.push_back(t);
+      continue;
+    }
+    // The face in its own plane: corner 0 at the origin, corner 1 on +x, corner 2 at y > 0.
+    const Vec3d c0 = pos[t[0]], e1 = pos[t[1]] - c0, e2 = pos[t[2]] - c0;
+    const double len = e1.norm();
+    const double along = e2.dot(e1) / len;
+    const double height = e1.cross(e2).norm() / len;
+    const Epeck::Point_2 corner2[3] = {Epeck::Point_2(0, 0), Epeck::Point_2(len, 0),
+                                       Epeck::Point_2(along, height)};
+    FaceDt dt;
+    for (int k = 0; k < 3; ++k) dt.insert(corner2[k])->info() = t[k];
+    for (int k = 0; k < 3; ++k) {
+      const Epeck::Point_2& a2 = corner2[k];
+      const Epeck::Vector_2 ab2 = corner2[(k + 1) % 3] - a2;
+      for (const auto& [s, id] : edge_points(t[k], t[(k + 1) % 3]))
+        dt.insert(a2 + Epeck::FT(s) * ab2)->info() = id;
+    }
+    if (face_it != in_face.end()) {
+      std::vector<std::pair<Vec3d, int>> kept;  // (position, vertex)
+      for (const auto& [w, src] : face_it->second) {
+        const Vec3d p = w[0] * pos[t[0]] + w[1] * pos[t[1]] + w[2] * pos[t[2]];
+        int id = -1;
+        for (const auto& [q, qid] : kept)
+          if ((p - q).norm() <= kSourceSnap) id = qid;
+        if (id < 0) {
+          const Epeck::Vector_2 v1 = corner2[1] - corner2[0], v2 = corner2[2] - corner2[0];
+          const std::size_t before = dt.number_of_vertices();
+          const auto vh = dt.insert(corner2[0] + Epeck::FT(w[1]) * v1 + Epeck::FT(w[2]) * v2);
+          if (dt.number_of_vertices() == before) {  // exactly on a point already there
+            id = vh->info();
+          } else {
+            id = static_cast<int>(r.positions.size());
+            r.positions.push_back(p);
+            vh->info() = id;
+          }
+          kept.emplace_back(p, id);
+        }
+        r.source_vertex[static_cast<std::size_t>(src)] = id;
+      }
+    }
+    for (auto fit = dt.finite_faces_begin(); fit != dt.finite_faces_end(); ++fit)
+      r.triangles.push_back(
+          {fit->vertex(0)->info(), fit->vertex(1)->info(), fit->vertex(2)->info()});
+  }
+  return r;
 }
 
 struct UnionFind {
@@ -140,7 +295,15 @@ struct GeodesicField::Impl {
   std::vector<int> vertex_src;
   mutable std::atomic<std::size_t> fallbacks{0};
 
+  std::vector<int> source_vertex;  // per source: its vertex in sm, -1 when unlocated
+
+  /// Cleans the input into sm (see the header).
   void build_mesh(const TriMesh& in);
+  /// Replaces sm by the mesh with the located sources inserted as vertices and fills
+  /// source_vertex (see refine_with_sources()).
+  void insert_sources_into_mesh(const std::vector<std::optional<MeshLocation>>& locs);
+  /// The locator (a float copy of sm) and the connected components, from sm.
+  void finish_mesh();
   void extract(ShortestPath& sp, const std::vector<std::pair<const void*, int>>& source_of);
   void check_against_cgal(ShortestPath& sp) const;
   /// Best window of face f at weights w (f's vertex order); false when none covers the point.
@@ -238,7 +401,40 @@ void GeodesicField::Impl::build_mesh(const TriMesh& in) {
     }
     break;
   }
+}
 
+void GeodesicField::Impl::insert_sources_into_mesh(
+    const std::vector<std::optional<MeshLocation>>& locs) {
+  std::vector<Vec3d> pos;
+  pos.reserve(sm.number_of_vertices());
+  for (VertexIndex v : sm.vertices()) {
+    const Point3& p = sm.point(v);
+    pos.emplace_back(p.x(), p.y(), p.z());
+  }
+  std::vector<std::array<int, 3>> tris;
+  tris.reserve(sm.number_of_faces());
+  for (FaceIndex f : sm.faces()) {  // in the cleaned TriMesh's (CGAL's barycentric) order
+    const auto h = sm.halfedge(f);
+    tris.push_back({static_cast<int>(sm.source(h)), static_cast<int>(sm.target(h)),
+                    static_cast<int>(sm.target(sm.next(h)))});
+  }
+  RefinedMesh refined = refine_with_sources(pos, tris, locs);
+  sm.clear();
+  for (const Vec3d& p : refined.positions) sm.add_vertex(Point3(p.x(), p.y(), p.z()));
+  for (const std::array<int, 3>& t : refined.triangles) {
+    const FaceIndex f = sm.add_face(VertexIndex(static_cast<SurfaceMesh::size_type>(t[0])),
+                                    VertexIndex(static_cast<SurfaceMesh::size_type>(t[1])),
+                                    VertexIndex(static_cast<SurfaceMesh::size_type>(t[2])));
+    if (f == SurfaceMesh::null_face())
+      throw Error("GeodesicField: inserting the sources made the mesh non-manifold (a bug)");
+  }
+  for (const VertexIndex v : sm.vertices()) {  // CGAL's shortest paths crash on one
+    if (sm.is_isolated(v)) throw Error("GeodesicField: inserting the sources left a loose vertex");
+  }
+  source_vertex = std::move(refined.source_vertex);
+}
+
+void GeodesicField::Impl::finish_mesh() {
   // The cleaned TriMesh, in Surface_mesh face/vertex order.
   TriMesh clean;
   clean.positions.reserve(sm.number_of_vertices());
@@ -265,6 +461,7 @@ void GeodesicField::Impl::build_mesh(const TriMesh& in) {
     }
   }
   component.assign(sm.number_of_faces(), -1);
+  num_components = 0;
   std::vector<int> id_of_root(sm.number_of_faces(), -1);
   for (std::size_t f = 0; f < component.size(); ++f) {
     const int r = uf.find(static_cast<int>(f));
@@ -279,11 +476,15 @@ void GeodesicField::Impl::extract(ShortestPath& sp,
   const TriMesh& mesh = locator->mesh();
   const std::size_t nf = mesh.triangles.size();
   frames.assign(nf, FaceFrame{});
+  auto point = [&](int v) {  // sm's double position (the float mesh rounds inserted sources)
+    const Point3& p = sm.point(VertexIndex(static_cast<SurfaceMesh::size_type>(v)));
+    return Vec3d(p.x(), p.y(), p.z());
+  };
   for (std::size_t f = 0; f < nf; ++f) {
     const Vec3i& t = mesh.triangles[f];
-    const Vec3d v0 = mesh.positions[t[0]].cast<double>();
-    const Vec3d e1 = mesh.positions[t[1]].cast<double>() - v0;
-    const Vec3d e2 = mesh.positions[t[2]].cast<double>() - v0;
+    const Vec3d v0 = point(t[0]);
+    const Vec3d e1 = point(t[1]) - v0;
+    const Vec3d e2 = point(t[2]) - v0;
     const double len = e1.norm();
     const double along = e2.dot(e1) / len;
     frames[f].c1x = len;
@@ -480,26 +681,41 @@ GeodesicField::GeodesicField(const TriMesh& mesh, const std::vector<Vec3f>& sour
   Impl& m = *impl_;
   m.opt = opt;
   m.build_mesh(mesh);
+  m.finish_mesh();
   m.num_sources = sources.size();
   m.source_points.resize(sources.size());
-  ShortestPath sp(m.sm);
-  // Address of each seeded source's Face_location inside `sp` -> source index, sorted.
-  std::vector<std::pair<const void*, int>> source_of;
+  std::vector<std::optional<MeshLocation>> locs(sources.size());
   for (std::size_t i = 0; i < sources.size(); ++i) {
-    const std::optional<MeshLocation> loc = m.locator->locate(sources[i], opt.source_locate);
-    if (!loc) {
-      m.unlocated.push_back(static_cast<int>(i));
-      continue;
-    }
-    const auto it =
-        sp.add_source_point(FaceIndex(static_cast<SurfaceMesh::size_type>(loc->triangle)),
-                            Impl::to_cgal(seed_weights(loc->barycentric)));
+    locs[i] = m.locator->locate(sources[i], opt.source_locate);
+    if (!locs[i]) m.unlocated.push_back(static_cast<int>(i));
+  }
+  m.located = sources.size() - m.unlocated.size();
+  if (m.located > 0) {
+    m.insert_sources_into_mesh(locs);
+    m.finish_mesh();
+  }
+  ShortestPath sp(m.sm);
+  // Address of each seeded source's Face_location inside `sp` -> source index, sorted. Sources
+  // that share a vertex are seeded once, as the lowest index among them.
+  std::vector<std::pair<const void*, int>> source_of;
+  std::vector<char> seeded(m.sm.number_of_vertices(), 0);
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    if (!locs[i]) continue;
+    const int v = m.source_vertex[i];
+    const VertexIndex vi(static_cast<SurfaceMesh::size_type>(v));
+    const Point3& p = m.sm.point(vi);
+    m.source_points[i] = Vec3d(p.x(), p.y(), p.z());
+    if (seeded[static_cast<std::size_t>(v)]) continue;
+    seeded[static_cast<std::size_t>(v)] = 1;
+    const auto it = sp.add_source_point(vi);
     source_of.emplace_back(&*it, static_cast<int>(i));
-    m.source_points[i] = loc->point;
-    m.component_has_src[static_cast<std::size_t>(m.component[loc->triangle])] = 1;
+    for (const auto h : m.sm.halfedges_around_target(m.sm.halfedge(vi))) {
+      if (m.sm.is_border(h)) continue;
+      m.component_has_src[static_cast<std::size_t>(m.component[m.sm.face(h)])] = 1;
+      break;
+    }
   }
   std::sort(source_of.begin(), source_of.end());
-  m.located = source_of.size();
   if (!source_of.empty()) sp.build_sequence_tree();
   m.extract(sp, source_of);
   if (!source_of.empty()) m.check_against_cgal(sp);

@@ -82,7 +82,8 @@ bool degenerate(const std::vector<Vec3f>& pos, const Vec3i& t) {
 // Splits triangle edges that have another boundary vertex lying on them (T-junctions), so
 // that neighbouring triangles share whole edges. One edge per triangle per pass.
 int split_t_junctions(const std::vector<Vec3f>& pos, const std::vector<int>& vertex_island,
-                      std::vector<Vec3i>& tris, std::vector<int>& tri_island) {
+                      std::vector<Vec3i>& tris, std::vector<int>& tri_island,
+                      std::vector<int>& tri_source) {
   std::unordered_map<uint64_t, int> edge_count;
   edge_count.reserve(tris.size() * 3);
   for (const Vec3i& t : tris)
@@ -109,7 +110,7 @@ int split_t_junctions(const std::vector<Vec3f>& pos, const std::vector<int>& ver
 
   int splits = 0;
   std::vector<Vec3i> out;
-  std::vector<int> out_island;
+  std::vector<int> out_island, out_source;
   out.reserve(tris.size());
   for (size_t ti = 0; ti < tris.size(); ++ti) {
     const Vec3i t = tris[ti];
@@ -155,33 +156,37 @@ int split_t_junctions(const std::vector<Vec3f>& pos, const std::vector<int>& ver
         (void)s;
         out.emplace_back(prev, v, c);
         out_island.push_back(tri_island[ti]);
+        out_source.push_back(tri_source[ti]);
         prev = v;
       }
       out.emplace_back(prev, b, c);
       out_island.push_back(tri_island[ti]);
+      out_source.push_back(tri_source[ti]);
       split = true;
       ++splits;
     }
     if (!split) {
       out.push_back(t);
       out_island.push_back(tri_island[ti]);
+      out_source.push_back(tri_source[ti]);
     }
   }
   tris.swap(out);
   tri_island.swap(out_island);
+  tri_source.swap(out_source);
   return splits;
 }
 
-}  // namespace
-
-TriMesh weld_triangle_soup(const std::vector<Vec3f>& corners, const std::vector<int>* groups,
-                           std::vector<int>* triangle_group) {
+// weld_triangle_soup, and the input triangle each output triangle comes from.
+TriMesh weld_soup(const std::vector<Vec3f>& corners, const std::vector<int>* groups,
+                  std::vector<int>* triangle_group, std::vector<int>* triangle_source) {
   const size_t ntri = corners.size() / 3;
   Welder welder;
   std::vector<Vec3i> tris;
-  std::vector<int> tri_island;
+  std::vector<int> tri_island, tri_source;
   tris.reserve(ntri);
   tri_island.reserve(ntri);
+  tri_source.reserve(ntri);
   for (size_t i = 0; i < ntri; ++i) {
     const int island = groups && i < groups->size() ? (*groups)[i] : 0;
     Vec3i idx;
@@ -189,6 +194,7 @@ TriMesh weld_triangle_soup(const std::vector<Vec3f>& corners, const std::vector<
       idx[k] = welder.add(corners[3 * i + static_cast<size_t>(k)], island);
     tris.push_back(idx);
     tri_island.push_back(island);
+    tri_source.push_back(static_cast<int>(i));
   }
   const std::vector<Vec3f>& pos = welder.positions;
 
@@ -203,16 +209,18 @@ TriMesh weld_triangle_soup(const std::vector<Vec3f>& corners, const std::vector<
       if (n.y() < 0.f) std::swap(t[1], t[2]);
       tris[w] = t;
       tri_island[w] = tri_island[i];
+      tri_source[w] = tri_source[i];
       ++w;
     }
     tris.resize(w);
     tri_island.resize(w);
+    tri_source.resize(w);
   };
   clean();
   const size_t dropped = ntri - tris.size();
   int splits = 0;
   for (int pass = 0; pass < 16; ++pass) {
-    const int n = split_t_junctions(pos, welder.vertex_island, tris, tri_island);
+    const int n = split_t_junctions(pos, welder.vertex_island, tris, tri_island, tri_source);
     if (n == 0) break;
     splits += n;
   }
@@ -236,13 +244,22 @@ TriMesh weld_triangle_soup(const std::vector<Vec3f>& corners, const std::vector<
     out.triangles.emplace_back(remap[static_cast<size_t>(t[0])], remap[static_cast<size_t>(t[1])],
                                remap[static_cast<size_t>(t[2])]);
   if (triangle_group) *triangle_group = std::move(tri_island);
+  if (triangle_source) *triangle_source = std::move(tri_source);
   return out;
 }
 
-TriMesh NavMesh::walkable_mesh(std::vector<int>* triangle_island) const {
+}  // namespace
+
+TriMesh weld_triangle_soup(const std::vector<Vec3f>& corners, const std::vector<int>* groups,
+                           std::vector<int>* triangle_group) {
+  return weld_soup(corners, groups, triangle_group, nullptr);
+}
+
+TriMesh NavMesh::walkable_mesh(std::vector<int>* triangle_island,
+                               std::vector<int>* triangle_polygon) const {
   const Impl& m = *impl_;
   std::vector<Vec3f> corners;
-  std::vector<int> groups;
+  std::vector<int> groups, polygon_of;
   std::vector<detail::Triangle> poly_tris;
   for (size_t i = 0; i < m.poly_ref.size(); ++i) {
     const int island = m.poly_island[i];
@@ -255,9 +272,37 @@ TriMesh NavMesh::walkable_mesh(std::vector<int>* triangle_island) const {
     for (const auto& t : poly_tris) {
       corners.insert(corners.end(), t.begin(), t.end());
       groups.push_back(island);
+      polygon_of.push_back(static_cast<int>(i));
     }
   }
-  return weld_triangle_soup(corners, &groups, triangle_island);
+  std::vector<int> source;
+  TriMesh out = weld_soup(corners, &groups, triangle_island, &source);
+  if (triangle_polygon) {
+    triangle_polygon->resize(source.size());
+    for (size_t t = 0; t < source.size(); ++t)
+      (*triangle_polygon)[t] = polygon_of[static_cast<size_t>(source[t])];
+  }
+  return out;
+}
+
+std::vector<NavPolygonLink> NavMesh::polygon_links() const {
+  const Impl& m = *impl_;
+  std::vector<NavPolygonLink> out;
+  for (size_t i = 0; i < m.poly_ref.size(); ++i) {
+    if (m.poly_island[i] < 0) continue;
+    const dtMeshTile* tile = nullptr;
+    const dtPoly* poly = nullptr;
+    m.mesh->getTileAndPolyByRefUnsafe(m.poly_ref[i], &tile, &poly);
+    for (unsigned int l = poly->firstLink; l != DT_NULL_LINK; l = tile->links[l].next) {
+      const dtLink& link = tile->links[l];
+      const int nb = m.poly_index(link.ref);
+      if (nb < 0 || m.poly_island[static_cast<size_t>(nb)] < 0) continue;
+      const float* a = &tile->verts[poly->verts[link.edge] * 3];
+      const float* b = &tile->verts[poly->verts[(link.edge + 1) % poly->vertCount] * 3];
+      out.push_back({static_cast<int>(i), nb, Vec3f(a[0], a[1], a[2]), Vec3f(b[0], b[1], b[2])});
+    }
+  }
+  return out;
 }
 
 }  // namespace beyond

@@ -34,6 +34,7 @@ const ReasonName kReasonNames[] = {
     {InvalidReason::GoalUnreachable, "goal_unreachable"},
     {InvalidReason::DInitZero, "d_init_zero"},
     {InvalidReason::DInitNotFinite, "d_init_not_finite"},
+    {InvalidReason::AgentFailed, "agent_failed"},
 };
 
 std::string quoted(const char* key) {

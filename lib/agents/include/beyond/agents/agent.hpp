@@ -5,6 +5,7 @@
 /// An agent sees only its Observation. Ground truth (pose, geodesic distance to the goal, the
 /// oracle's best next action) reaches it only through a PrivilegedHandle, which the evaluator
 /// passes in the observation when the preset says "privileged": true.
+#include <beyond/core/error.hpp>
 #include <beyond/core/io.hpp>
 #include <beyond/render/camera.hpp>
 #include <beyond/render/sensors.hpp>
@@ -48,6 +49,10 @@ struct EpisodeInfo {
   /// Per semantic label: 1 when it counts as the target category (the evaluator's own mapping
   /// through the category table, the one First Target Observation uses).
   std::vector<char> target_labels;
+  /// ObjectNav: the target's id in the dataset's category map (category_to_task_category_id,
+  /// Habitat's "objectgoal" observation; the category table's task_id when the dataset has no
+  /// entry); -1 for PointNav or an unknown category.
+  int64_t target_category_id = -1;
 };
 
 /// What an agent needs from the evaluator, declared before any episode runs.
@@ -57,6 +62,16 @@ struct AgentNeeds {
   /// The agent keeps state between the steps of an episode (reset() clears it); a stateless one
   /// could be shared across episodes.
   bool stateful = true;
+};
+
+/// An agent that failed during an episode for reasons of its own, not the evaluator's: an
+/// external agent process that crashed, hung past its timeout or answered garbage. The evaluator
+/// catches this type only: the episode is invalid (InvalidReason::AgentFailed, the message kept
+/// in the result line) and the run goes on; the agent must be usable for the next episode
+/// (reset() restarts what failed). what() says what happened, in one line.
+class AgentFailure : public Error {
+ public:
+  using Error::Error;
 };
 
 class Agent {

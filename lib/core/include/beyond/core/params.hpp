@@ -114,6 +114,19 @@ class ParamTable {
     rows_.push_back(std::move(r));
     return *this;
   }
+  /// Free text (a command line, a name): any string.
+  Self& text(const char* key, std::string T::*field, const char* doc) {
+    Row r{key, "string", "any string", "", doc, {}, {}, {}};
+    r.read = [=](const json& v, const std::string& file, const std::string& f, T& out) {
+      if (!v.is_string())
+        params_detail::fail(file, f, params_detail::shown(v) + " is not a string", "a string");
+      out.*field = v.get<std::string>();
+    };
+    r.write = [=](const T& v) { return json(v.*field); };
+    r.check = [](const T&, const std::string&, const std::string&) {};
+    rows_.push_back(std::move(r));
+    return *this;
+  }
   /// A string from a closed set.
   Self& choice(const char* key, std::string T::*field, std::vector<std::string> values,
                const char* doc) {

@@ -6,7 +6,8 @@
 /// A line is compact JSON with these keys, in this order:
 ///   scene_id, episode_id, task ("objectnav" | "pointnav"), category ("" for PointNav),
 ///   bin ("" when the episode has none), bin_group (only when the episode has one),
-///   valid, invalid_reason, stop_called, success, spl, softspl, distance_to_goal,
+///   valid, invalid_reason, agent_error (only when set: what an agent that failed the episode
+///   did, invalid_reason "agent_failed"), stop_called, success, spl, softspl, distance_to_goal,
 ///   distance_to_goal_status, path_length, steps, collisions, d_init, fto (measures_to_json),
 ///   trajectory (only when recorded): {"positions": [[x,y,z],..], "yaws": [..], "actions": [..]}.
 /// Numbers are written as nlohmann::json writes a double (the shortest form that reads back to
@@ -49,6 +50,9 @@ struct ResultRecord {
   std::string bin;                       ///< the episode's info.bin; "" when it has none
   std::optional<std::string> bin_group;  ///< the episode's info.bin_group, when it has one
   EpisodeMeasures measures;
+  /// Why the agent failed the episode (an AgentFailure's message; invalid_reason AgentFailed);
+  /// absent otherwise, and then not in the line.
+  std::optional<std::string> agent_error;
   std::optional<TrajectoryRecord> trajectory;  ///< only when recorded (and kept when read)
 
   /// scene_id + "/" + episode_id: what resume and summaries key an episode by.
@@ -58,9 +62,9 @@ struct ResultRecord {
   ordered_json to_json() const;
   /// Reads a line's JSON object into `out`. Required: scene_id and episode_id (non-empty
   /// strings) and the measures (see measures_from_json); optional: task ("objectnav" when
-  /// absent), category, bin, bin_group, trajectory (dropped unless keep_trajectory, but checked
-  /// to be an object). Unknown keys are ignored. Returns "" when fine, else what is wrong, e.g.
-  /// "missing \"episode_id\"".
+  /// absent), category, bin, bin_group, agent_error, trajectory (dropped unless keep_trajectory,
+  /// but checked to be an object). Unknown keys are ignored. Returns "" when fine, else what is
+  /// wrong, e.g. "missing \"episode_id\"".
   static std::string from_json(const ordered_json& j, ResultRecord& out,
                                bool keep_trajectory = true);
   /// The same, for a line `line` (1-based) of `file`.

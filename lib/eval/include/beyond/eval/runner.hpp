@@ -18,6 +18,9 @@
 /// line is dropped; a run directory whose manifest fingerprint differs is refused.
 /// Sensors: each step renders what the agent asks for (Agent::needs().sensors), plus the semantic
 /// image on ObjectNav episodes (First Target Observation is measured on it).
+/// Agent failures: an agent that throws AgentFailure (an external agent that crashed, hung or
+/// answered garbage) makes its episode invalid ("agent_failed", the reason in "agent_error") and
+/// the run goes on (stages.hpp, run_episode).
 /// The line format is ResultRecord's (result_record.hpp); the stages of run_eval, each usable on
 /// its own, are in stages.hpp.
 #include <beyond/agents/agent.hpp>

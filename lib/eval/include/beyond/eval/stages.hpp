@@ -84,13 +84,26 @@ class ResultStore {
 /// partial last line is dropped; another bad line throws InputError naming the file and line).
 /// Then writes the manifest and rewrites results.jsonl with the kept lines (their bytes as they
 /// were), and returns the store that appends to it. Nothing is written when it throws.
-std::unique_ptr<ResultStore> open_run_folder(const EvalOptions& options, const json& fingerprint);
+/// The manifest's pipeline_name (what reports group by) is a preset file's stem, else the
+/// built-in preset's name; `agent_name` (the name an external agent announced, see
+/// run_agent_name) replaces the built-in name when not empty.
+std::unique_ptr<ResultStore> open_run_folder(const EvalOptions& options, const json& fingerprint,
+                                             const std::string& agent_name = "");
+
+/// The name an agent gives its run: "external:<name>" for an external agent (external.hpp) that
+/// announced a name, "" otherwise.
+std::string run_agent_name(const Agent& agent);
 
 /// What every episode of a run shares, read-only.
 struct EvalContext {
-  EvalContext(const EvalOptions& options, EpisodeDataset::Task task);
+  /// `category_ids`: the dataset's category_to_task_category_id (must outlive the context), for
+  /// EpisodeInfo::target_category_id; nullptr = the category table's task ids only.
+  EvalContext(const EvalOptions& options, EpisodeDataset::Task task,
+              const OrderedMap<int64_t>* category_ids = nullptr);
   const EvalOptions& options;  ///< must outlive the context
   EpisodeDataset::Task task;
+  /// The dataset's category map (see the constructor).
+  const OrderedMap<int64_t>* category_ids = nullptr;
   TaskConfig config;  ///< TaskConfig::objectnav() or ::pointnav()
   Camera camera;      ///< of options.sensor
   CategoryTable table = CategoryTable::thesis_default();
@@ -136,6 +149,10 @@ EvalWorker make_worker(const EvalScene& scene, const EvalContext& context,
 /// derive_seed(seed, key) and its actuation seed derive_seed(seed, key + "/actuation"), key =
 /// scene_id/episode_id. Each step renders what the agent asks for, plus the semantic image on
 /// ObjectNav episodes (First Target Observation is measured on it).
+/// An AgentFailure thrown by the agent's reset() or act() (and only that type) ends the episode:
+/// it is invalid (InvalidReason::AgentFailed; success, SPL, SoftSPL, distance_to_goal and d_init
+/// 0; steps, path length, collisions and FTO as far as it went) with the failure's message in
+/// ResultRecord::agent_error. The agent restarts itself at its next reset().
 ResultRecord run_episode(EvalWorker& worker, const EvalScene& scene, const EvalContext& context,
                          const Episode& episode);
 

@@ -14,23 +14,37 @@
 ///   (straight segments in the plane); a navmesh has ramps, stairs and uneven detail heights, and
 ///   building it costs O(n²) visibility tests. A vertex-graph Dijkstra or Detour's polygon A* +
 ///   string pulling are approximations (the bench measures +8..9 % for the vertex graph).
+/// - Sources are mesh vertices: every located source is inserted into the mesh (its face, or the
+///   two faces beside its edge, re-triangulated: a Delaunay triangulation of the face's corners
+///   and sources in the face's plane), and CGAL is seeded with vertex sources only. CGAL 5.5
+///   seeds a source inside a face as cones entering from that face's own edges and then settles
+///   the angle at each vertex between cones by the "one angle, one split" rule, which holds only
+///   for cones that enter through the edge: with a second source in the same face, or another
+///   source's window entering it, the farther cone lost points it is the closest to, and
+///   distances came out too long (issue 19: 18 % of the demo episodes off by up to 0.30 m).
 /// - Accuracy: exact shortest paths on the triangulated surface (paths may bend over ramps and
-///   touch boundary corners), up to double rounding: the tests agree with hand-computed values
-///   and with an independent visibility-graph oracle to < 1e-6 m. The Epick kernel (exact
-///   predicates, inexact constructions) has been enough; no exactness problem showed up.
-/// - Build cost: one propagation over the mesh for all sources at once (a source's windows stop
-///   where another source is already closer), so more sources cost *less*, not more; on a 7k
-///   triangle floor ~0.2 s for 300 view points, ~0.65 s for a single source (bench_geodesic).
+///   touch boundary corners), up to double rounding. tests/nav/test_geodesic_oracle.cpp
+///   re-measures every episode of a demo set and random point pairs and source clusters of the
+///   6 default houses with an independent flat-floor visibility-graph solver: they agree to
+///   < 1e-7 m, except where CGAL cuts a boundary corner that lies on a straight run of border
+///   vertices (a degenerate "border" cone of a pseudo-source): once in 12288 demo episodes,
+///   4.7e-4 m too short. A source may be moved by up to 1e-5 m (onto a vertex or an edge it is
+///   that close to), and inserted vertices are rounded to float in locator()'s copy.
+/// - Build cost: one propagation over the refined mesh for all sources at once (a source's
+///   windows stop where another source is already closer). Inserting the sources costs little on
+///   a fine mesh (bench_geodesic, 7k triangles: 0.26 s for 300 view points, was 0.20 s with face
+///   sources; 0.3 s for a single source) and more on Recast's coarse one (a demo house: 725
+///   triangles, 3 050 view points of one class make 6 750; its 8 classes 0.46 s, was 0.11 s).
 /// - Query cost: locate the point (AABB tree, ~0.7 us), then scan the windows stored on its face
 ///   (sorted by base distance, ~20 on average with 300 sources; plain double arithmetic): about
 ///   1 us in all, independent of the path length. No graph search per query.
 /// - Memory: 64 bytes per stored window (~10 MB for 7k triangles and 300 sources).
 ///
-/// CGAL 5.5 pitfalls handled here (see geodesic.cpp): a source seeded exactly on an edge is
-/// mirrored along that edge by CGAL, so edge sources are moved 1e-7 (relative) into their
-/// triangle; barycentric weights are snapped so a point on a vertex is seeded as that vertex
-/// (CGAL classifies them with exact zero tests); isolated vertices are never passed to CGAL.
-/// The copied table is checked against CGAL's own point query at build time.
+/// CGAL 5.5 pitfalls handled here (see geodesic.cpp): face and edge sources (above; an edge
+/// source is also mirrored along its edge by CGAL) are never seeded; a vertex source is seeded
+/// by its vertex descriptor, never by barycentric weights (CGAL classifies them with exact zero
+/// tests); isolated vertices are never passed to CGAL. The copied table is checked against
+/// CGAL's own point query at build time.
 ///
 /// How the input is prepared (it is whatever NavMesh::walkable_mesh() produced):
 /// - triangles with an index out of range throw; triangles with a repeated vertex, a zero-area
@@ -109,7 +123,8 @@ struct GeodesicResult {
   };
   Status status = Status::OffMesh;
   double distance = 0.0;    ///< metres, along the surface, from the located point of p
-  int nearest_source = -1;  ///< index into the source list given to the field
+  int nearest_source = -1;  ///< index into the source list given to the field (of sources at
+                            ///< one point, the lowest)
   bool ok() const { return status == Status::Ok; }
 };
 
@@ -157,7 +172,8 @@ class GeodesicField {
   std::size_t sources_located() const;  ///< sources that were located and seeded
   /// Indices (ascending) of the sources that could not be located on the mesh.
   const std::vector<int>& unlocated_sources() const;
-  /// Located surface point of source i (nullopt for an unlocated one).
+  /// Seeded point of source i (nullopt for an unlocated one): its located surface point, or the
+  /// vertex or edge point within 1e-5 m it was moved to.
   std::optional<Vec3d> source_point(int i) const;
 
   /// Queries so far whose point no stored window covered although its island holds a source (a
@@ -165,11 +181,13 @@ class GeodesicField {
   /// face's vertices, which may be slightly long. Diagnostic; 0 in every test and bench run.
   std::size_t fallback_queries() const;
 
-  /// The cleaned mesh the field works on (see the file comment) and its locator.
+  /// The mesh the field works on: the cleaned input with the sources inserted as vertices (see
+  /// the file comment; positions rounded to float), and its locator. A MeshLocation for
+  /// distance(const MeshLocation&) must come from this locator.
   const MeshLocator& locator() const;
-  /// Number of connected components (islands) of the cleaned mesh.
+  /// Number of connected components (islands) of locator()'s mesh.
   int num_components() const;
-  /// Component id of a triangle of the cleaned mesh, -1 if out of range.
+  /// Component id of a triangle of locator()'s mesh, -1 if out of range.
   int component_of(int triangle) const;
 
  private:

@@ -79,6 +79,16 @@ struct NavIsland {
   Vec3f centroid = Vec3f::Zero();  ///< that mean (m)
 };
 
+/// A Detour link from one polygon to another (polygon indices as in NavMesh::walkable_mesh()'s
+/// triangle_polygon) across the edge a-b of the first polygon. Every link is listed from both
+/// sides.
+struct NavPolygonLink {
+  int from = -1;            ///< polygon the link belongs to
+  int to = -1;              ///< polygon it leads to
+  Vec3f a = Vec3f::Zero();  ///< first end of the shared polygon edge (m)
+  Vec3f b = Vec3f::Zero();  ///< second end (m)
+};
+
 /// Result of a shortest-path query (Detour findPath + findStraightPath, Habitat's method).
 struct PathResult {
   enum class Status {
@@ -195,8 +205,14 @@ class NavMesh {
   /// The detail triangles of every enabled polygon, vertices welded (closer than 1e-4 m, within
   /// the same island only) so that neighbouring polygons share edges; T-junctions split,
   /// degenerate triangles dropped, every triangle wound counter-clockwise seen from above
-  /// (normal +Y). triangle_island (optional) receives the island of each triangle.
-  TriMesh walkable_mesh(std::vector<int>* triangle_island = nullptr) const;
+  /// (normal +Y). triangle_island (optional) receives the island of each triangle,
+  /// triangle_polygon (optional) the polygon it comes from (an index over all polygons, in
+  /// Detour's tile and polygon order; disabled polygons have no triangles).
+  TriMesh walkable_mesh(std::vector<int>* triangle_island = nullptr,
+                        std::vector<int>* triangle_polygon = nullptr) const;
+  /// The links Detour walks between enabled polygons (for checks of walkable_mesh(): two linked
+  /// polygons must share an edge of the welded mesh along their common edge).
+  std::vector<NavPolygonLink> polygon_links() const;
   /// Writes walkable_mesh() as Wavefront OBJ (atomically).
   void export_obj(const fs::path& path) const;
 

@@ -84,6 +84,10 @@ enum class InvalidReason {
   GoalUnreachable,   ///< "goal_unreachable": no goal on the start's island
   DInitZero,         ///< "d_init_zero"
   DInitNotFinite,    ///< "d_init_not_finite"
+  /// "agent_failed": the agent failed during the episode (an external agent that crashed, hung
+  /// past its per-act timeout or answered garbage: AgentFailure); the result line's
+  /// "agent_error" says how.
+  AgentFailed,
 };
 /// The stable string form (see InvalidReason); "" for None.
 const char* to_string(InvalidReason reason);
