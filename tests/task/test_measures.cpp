@@ -152,6 +152,24 @@ TEST(Measures, TaskConfigDefaultsAndJsonRoundTrip) {
   EXPECT_THROW(task_config_from_json(json{{"actions", {{"turn_angle", 0}}}}), InputError);
   EXPECT_EQ(success_criterion_from_string("view_points"), SuccessCriterion::ViewPoints);
   EXPECT_THROW(success_criterion_from_string("x"), UsageError);
+  // One message format (core/params.hpp), naming the file and the field.
+  auto message = [](const json& j) {
+    try {
+      task_config_from_json(j, "task.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_EQ(message({{"max_episode_steps", 0}}),
+            "task.json: max_episode_steps: 0 is out of range (expected an integer in [1, "
+            "1000000000])");
+  EXPECT_EQ(message({{"success_criterion", "nearby"}}),
+            "task.json: success_criterion: \"nearby\" is not a known value (expected one of: "
+            "view_points, object_radius)");
+  EXPECT_EQ(message({{"max_steps", 5}}).rfind("task.json: max_steps: unknown parameter", 0), 0u);
+  // Actuation noise is range-checked by the same facility.
+  EXPECT_EQ(actuation_noise_params().to_json(ActuationNoise{}).size(), 3u);
 }
 
 TEST(Measures, GoalFieldsCache) {

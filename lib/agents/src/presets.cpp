@@ -15,15 +15,7 @@ const std::vector<std::pair<std::string, std::string>>& builtin_preset_sources()
 namespace {
 
 const ParamTable<ActuationNoise>& actuation_table() {
-  static const ParamTable<ActuationNoise> t =
-      ParamTable<ActuationNoise>()
-          .number("forward_sigma", &ActuationNoise::forward_sigma, 0, 1, "",
-                  "relative std of a forward step's length")
-          .number("drift_sigma_deg", &ActuationNoise::drift_sigma_deg, 0, 45, "deg",
-                  "std of a forward step's heading error")
-          .number("turn_sigma_deg", &ActuationNoise::turn_sigma_deg, 0, 45, "deg",
-                  "std of a turn's error");
-  return t;
+  return actuation_noise_params();
 }
 
 const std::string* builtin_source(const std::string& name) {

@@ -1,5 +1,6 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/task/measures.hpp>
 
 #include <algorithm>
@@ -10,11 +11,6 @@
 namespace beyond {
 
 namespace {
-
-const char* const kConfigKeys[] = {"max_episode_steps",  "success_distance",
-                                   "success_criterion",  "object_radius",
-                                   "agent_height",       "object_radius_requires_visible",
-                                   "use_episode_radius", "actions"};
 
 double finite_or_zero(double v) {
   return std::isfinite(v) ? v : 0.0;
@@ -110,14 +106,28 @@ TaskConfig TaskConfig::pointnav() {
   return c;
 }
 
+const ParamTable<TaskConfig>& task_config_params() {
+  using C = TaskConfig;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const ParamTable<C> t =
+      ParamTable<C>()
+          .integer("max_episode_steps", &C::max_episode_steps, 1, 1000000000, "actions",
+                   "the episode ends after this many actions (STOP counts)")
+          .number("success_distance", &C::success_distance, 0, kInf, "m",
+                  "success: STOP within this distance (ObjectNav 0.1, PointNav 0.2)", true, true)
+          .number("object_radius", &C::object_radius, 0, kInf, "m",
+                  "the object_radius criterion's r", true, true)
+          .number("agent_height", &C::agent_height, 0, kInf, "m",
+                  "body segment height for object_radius", false, true)
+          .boolean("object_radius_requires_visible", &C::object_radius_requires_visible,
+                   "object_radius: the target must be seen at the STOP step")
+          .boolean("use_episode_radius", &C::use_episode_radius,
+                   "PointNav: the goal's radius as the success distance when set");
+  return t;
+}
+
 void TaskConfig::validate(const std::string& source) const {
-  if (max_episode_steps < 1) throw InputError(source, "max_episode_steps", "must be >= 1");
-  if (!(std::isfinite(success_distance) && success_distance > 0.0))
-    throw InputError(source, "success_distance", "must be a finite number > 0 (m)");
-  if (!(std::isfinite(object_radius) && object_radius > 0.0))
-    throw InputError(source, "object_radius", "must be a finite number > 0 (m)");
-  if (!(std::isfinite(agent_height) && agent_height >= 0.0))
-    throw InputError(source, "agent_height", "must be a finite number >= 0 (m)");
+  task_config_params().validate(*this, source, "");
   actions.validate(source + ": actions");
 }
 
@@ -141,41 +151,15 @@ json to_json(const TaskConfig& c) {
 }
 
 TaskConfig task_config_from_json(const json& j, const std::string& source) {
-  JsonField root(j, source);
-  if (!j.is_object()) root.fail("task config must be an object");
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (std::find(std::begin(kConfigKeys), std::end(kConfigKeys), it.key()) ==
-        std::end(kConfigKeys))
-      throw InputError(source, it.key(),
-                       "unknown task config key (valid: max_episode_steps, success_distance, "
-                       "success_criterion, object_radius, agent_height, "
-                       "object_radius_requires_visible, use_episode_radius, actions)");
-  TaskConfig c;
-  if (root.has("max_episode_steps")) {
-    const int64_t n = root["max_episode_steps"].as_int();
-    if (n < 1 || n > 1000000000)
-      throw InputError(source, "max_episode_steps", "must be in [1, 1e9]");
-    c.max_episode_steps = static_cast<int>(n);
+  const json scalars =
+      task_config_params().table_part(j, source, "", {"success_criterion", "actions"});
+  TaskConfig c = task_config_params().parse(scalars, source, "");
+  if (j.contains("success_criterion")) {
+    const std::string name = params_detail::read_choice(
+        j["success_criterion"], source, "success_criterion", {"view_points", "object_radius"});
+    c.success_criterion = success_criterion_from_string(name);
   }
-  auto num = [&](const char* key, double& out) {
-    if (root.has(key)) out = root[key].as_double();
-  };
-  num("success_distance", c.success_distance);
-  num("object_radius", c.object_radius);
-  num("agent_height", c.agent_height);
-  if (root.has("success_criterion")) {
-    const std::string name = root["success_criterion"].as_string();
-    try {
-      c.success_criterion = success_criterion_from_string(name);
-    } catch (const UsageError&) {
-      throw InputError(source, "success_criterion",
-                       "unknown criterion \"" + name + "\" (valid: view_points, object_radius)");
-    }
-  }
-  if (root.has("object_radius_requires_visible"))
-    c.object_radius_requires_visible = root["object_radius_requires_visible"].as_bool();
-  if (root.has("use_episode_radius")) c.use_episode_radius = root["use_episode_radius"].as_bool();
-  if (root.has("actions")) c.actions = action_spec_from_json(j["actions"], source + ": actions");
+  if (j.contains("actions")) c.actions = action_spec_from_json(j["actions"], source + ": actions");
   c.validate(source);
   return c;
 }

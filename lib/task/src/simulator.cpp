@@ -130,14 +130,20 @@ Simulator::Simulator(const NavMesh& navmesh, const ActionSpec& actions)
   actions_.validate();
 }
 
+const ParamTable<ActuationNoise>& actuation_noise_params() {
+  static const ParamTable<ActuationNoise> t =
+      ParamTable<ActuationNoise>()
+          .number("forward_sigma", &ActuationNoise::forward_sigma, 0, 1, "",
+                  "relative std of a forward step's length")
+          .number("drift_sigma_deg", &ActuationNoise::drift_sigma_deg, 0, 45, "deg",
+                  "std of a forward step's heading error")
+          .number("turn_sigma_deg", &ActuationNoise::turn_sigma_deg, 0, 45, "deg",
+                  "std of a turn's error");
+  return t;
+}
+
 void Simulator::set_actuation_noise(const ActuationNoise& noise, uint64_t seed) {
-  auto check = [](double v, const char* field) {
-    if (!(std::isfinite(v) && v >= 0.0))
-      throw InputError("actuation noise", field, "must be a finite number >= 0");
-  };
-  check(noise.forward_sigma, "forward_sigma");
-  check(noise.drift_sigma_deg, "drift_sigma_deg");
-  check(noise.turn_sigma_deg, "turn_sigma_deg");
+  actuation_noise_params().validate(noise, "actuation noise", "");
   noise_ = noise;
   noise_rng_ = Rng(seed);
 }

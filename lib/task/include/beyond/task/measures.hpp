@@ -22,6 +22,9 @@
 
 namespace beyond {
 
+template <class T>
+class ParamTable;
+
 /// How success is decided when STOP is called.
 enum class SuccessCriterion {
   /// Habitat's ObjectNav rule (default): geodesic distance to the nearest view point of any goal
@@ -68,6 +71,8 @@ struct TaskConfig {
 /// Keys max_episode_steps, success_distance, success_criterion, object_radius, agent_height,
 /// object_radius_requires_visible, use_episode_radius, actions (see to_json(ActionSpec)).
 json to_json(const TaskConfig& c);
+/// The parameter table of TaskConfig's scalar fields (core/params.hpp).
+const ParamTable<TaskConfig>& task_config_params();
 /// Reads a (possibly partial) object; missing keys keep TaskConfig{}'s values; unknown keys,
 /// wrong types, null or out-of-range values throw InputError(source, field, ...).
 TaskConfig task_config_from_json(const json& j, const std::string& source = "<json>");

@@ -27,6 +27,9 @@
 
 namespace beyond {
 
+template <class T>
+class ParamTable;
+
 /// Habitat's discrete action ids (habitat-lab's HabitatSimActions order).
 enum class Action : int {
   Stop = 0,         ///< ends the episode (counts as a step)
@@ -137,6 +140,9 @@ struct ActuationNoise {
     return forward_sigma > 0.0 || drift_sigma_deg > 0.0 || turn_sigma_deg > 0.0;
   }
 };
+
+/// The parameter table of ActuationNoise (core/params.hpp): the preset key "actuation".
+const ParamTable<ActuationNoise>& actuation_noise_params();
 
 /// Habitat's collision rule on the squared commanded and actually moved distances (m²):
 /// moved_sq + 1e-5 < commanded_sq.
