@@ -42,7 +42,10 @@ class MapPlanner : public Navigator {
     } else {
       local_goals_.clear();
       for (const Cell& c : choice.cells) local_goals_.push_back(grid.local(c));
-      grid.fast_marching().run(grid.inflated(), local_goals_, to_goal_);
+      // The field only as far as the agent's cell: cells are settled in (value, index) order, so
+      // every cell below the agent's value is exact when it settles, and descent only ever steps
+      // to a strictly smaller value (the path is the one of the whole field).
+      grid.fast_marching().run(grid.inflated(), local_goals_, to_goal_, &ml);
       path = descend(to_goal_, grid.inflated(), ml);
     }
     // At the goal or no way: look around.

@@ -166,18 +166,52 @@ void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& go
   known_.assign(n, 0);
   heap_.clear();
   settled_ = 0;
+  // A 4-ary min-heap on (value, index): a strict total order over distinct entries, so any exact
+  // priority queue pops them in one and the same order (the results do not depend on the heap),
+  // and a 4-ary one does it with fewer cache misses than std::push_heap/pop_heap's binary one.
   using Item = std::pair<float, uint32_t>;
-  auto cmp = [](const Item& a, const Item& b) {
-    return a.first > b.first || (a.first == b.first && a.second > b.second);
+  auto less = [](const Item& a, const Item& b) {
+    return a.first < b.first || (a.first == b.first && a.second < b.second);
+  };
+  auto push = [&](Item x) {
+    size_t i = heap_.size();
+    heap_.push_back(x);
+    while (i > 0) {
+      const size_t p = (i - 1) / 4;
+      if (!less(x, heap_[p])) break;
+      heap_[i] = heap_[p];
+      i = p;
+    }
+    heap_[i] = x;
+  };
+  auto pop = [&]() {
+    const Item top = heap_.front();
+    const Item last = heap_.back();
+    heap_.pop_back();
+    const size_t size = heap_.size();
+    if (size == 0) return top;
+    size_t i = 0;
+    for (;;) {
+      const size_t c = 4 * i + 1;
+      if (c >= size) break;
+      size_t m = c;
+      const size_t end = std::min(c + 4, size);
+      for (size_t k = c + 1; k < end; ++k)
+        if (less(heap_[k], heap_[m])) m = k;
+      if (!less(heap_[m], last)) break;
+      heap_[i] = heap_[m];
+      i = m;
+    }
+    heap_[i] = last;
+    return top;
   };
   for (const Cell& g : goals) {
     if (!blocked.inside(g)) continue;
     const uint32_t i = static_cast<uint32_t>(blocked.index(g));
     if (t_[i] == 0.f) continue;
     t_[i] = 0.f;
-    heap_.push_back({0.f, i});
+    push({0.f, i});
   }
-  std::make_heap(heap_.begin(), heap_.end(), cmp);
   const int64_t stop = stop_at != nullptr && blocked.inside(*stop_at)
                            ? static_cast<int64_t>(blocked.index(*stop_at))
                            : -1;
@@ -185,9 +219,7 @@ void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& go
   const uint8_t* known = known_.data();
   auto kt = [&](uint32_t i) { return known[i] ? t[i] : inf; };
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), cmp);
-    const auto [tv, cur] = heap_.back();
-    heap_.pop_back();
+    const auto [tv, cur] = pop();
     if (known_[cur] || tv > t_[cur]) continue;
     known_[cur] = 1;
     ++settled_;
@@ -209,8 +241,7 @@ void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& go
         nt = 0.5f * (a + b + std::sqrt(2.f - (a - b) * (a - b)));
       if (nt < t_[ni]) {
         t_[ni] = nt;
-        heap_.push_back({nt, ni});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
+        push({nt, ni});
       }
     }
   }
