@@ -43,6 +43,7 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
   const auto& targets = ctx.map->target_cells();
   if (targets.empty()) return false;
   PlanningGrid& grid = ctx.grid();
+  grid.finish_agent_field();  // reachability of every candidate
   const GridGeometry& g = ctx.map->occupancy().geometry();
   // Approach cells: free, reachable cells within approach_distance of a target cell.
   const int rad = static_cast<int>(std::floor(config_.approach_distance / g.resolution));
@@ -74,7 +75,7 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
   return false;
 }
 
-void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) const {
+void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
   PlanningGrid& grid = ctx.grid();
   OccupancyMap& occ = ctx.map->occupancy();
   const GridGeometry& g = occ.geometry();
@@ -83,6 +84,25 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) const {
   const auto clusters = occ.frontier_clusters(config_.min_frontier_size);
   const double min_cells = 0.8 / g.resolution;
   const bool largest = config_.frontier == "largest";
+  auto eligible_cell = [&](const Cell& c, const Cell& l) {
+    return grid.from_agent().inside(l) && !grid.clear()[l] &&
+           std::hypot(c.row - me.row, c.col - me.col) >= min_cells;
+  };
+  // The agent's field only as far as needed. "nearest" wants the smallest distance to an
+  // eligible cell: settling up to the nearest one and its ties gives every value the choice
+  // below reads exactly (farther cells read unreachable and cannot win). "largest" may pick a
+  // far cluster: the whole field.
+  if (largest) {
+    grid.finish_agent_field();
+  } else {
+    wanted_.assign(grid.inflated().rows, grid.inflated().cols, 0);
+    for (const auto& cl : clusters)
+      for (const Cell& c : cl.cells) {
+        const Cell l = grid.local(c);
+        if (eligible_cell(c, l)) wanted_[l] = 1;
+      }
+    grid.settle_agent_field_until(wanted_);
+  }
   float best = kUnreachable;
   for (const auto& cl : clusters) {
     std::optional<Cell> nearest;
@@ -90,8 +110,7 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) const {
     std::vector<Cell> eligible;
     for (const Cell& c : cl.cells) {
       const Cell l = grid.local(c);
-      if (!grid.from_agent().inside(l) || grid.clear()[l]) continue;
-      if (std::hypot(c.row - me.row, c.col - me.col) < min_cells) continue;
+      if (!eligible_cell(c, l)) continue;
       eligible.push_back(c);
       const float d = grid.from_agent()[l];
       if (d < nd) {

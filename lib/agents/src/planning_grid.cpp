@@ -71,7 +71,20 @@ void PlanningGrid::prepare_around_agent(const OccupancyMap& occupancy, const Sem
   const Cell me = local(agent);
   free_disc(me, static_cast<int>(std::ceil(inflation_m / res)));
   if (inflated_.inside(me)) inflated_[me] = 0;
-  fm_.run(inflated_, {me}, from_agent_);
+  agent_front_.start(inflated_, {me}, from_agent_);
+}
+
+bool PlanningGrid::settle_agent_field_until(const Grid<uint8_t>& wanted) {
+  for (int64_t cur; (cur = agent_front_.settle_next()) >= 0;) {
+    if (!wanted.data[static_cast<size_t>(cur)]) continue;
+    const float v = from_agent_.data[static_cast<size_t>(cur)];
+    while (agent_front_.next_value() == v) agent_front_.settle_next();
+    return true;
+  }
+  // Exhausted: also when a wanted cell had settled in an earlier call (its value is final).
+  for (size_t i = 0; i < wanted.data.size(); ++i)
+    if (wanted.data[i] && std::isfinite(from_agent_.data[i])) return true;
+  return false;
 }
 
 }  // namespace beyond

@@ -156,55 +156,59 @@ void fast_marching(const Grid<uint8_t>& blocked, const std::vector<Cell>& goals,
   fm.run(blocked, goals, out);
 }
 
-void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& goals,
-                       Grid<float>& out, const Cell* stop_at) {
-  const int rows = blocked.rows, cols = blocked.cols;
-  out.assign(rows, cols, kUnreachable);
+namespace {
+// The heap's order: (value, index), a strict total order over the distinct entries the front
+// pushes, so any exact priority queue pops them in one and the same order (the results do not
+// depend on the heap); a 4-ary one does it with fewer cache misses than a binary one.
+bool fm_less(const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
+  return a.first < b.first || (a.first == b.first && a.second < b.second);
+}
+}  // namespace
+
+void FastMarching::push(std::pair<float, uint32_t> x) {
+  size_t i = heap_.size();
+  heap_.push_back(x);
+  while (i > 0) {
+    const size_t p = (i - 1) / 4;
+    if (!fm_less(x, heap_[p])) break;
+    heap_[i] = heap_[p];
+    i = p;
+  }
+  heap_[i] = x;
+}
+
+std::pair<float, uint32_t> FastMarching::pop() {
+  const auto top = heap_.front();
+  const auto last = heap_.back();
+  heap_.pop_back();
+  const size_t size = heap_.size();
+  if (size == 0) return top;
+  size_t i = 0;
+  for (;;) {
+    const size_t c = 4 * i + 1;
+    if (c >= size) break;
+    size_t m = c;
+    const size_t end = std::min(c + 4, size);
+    for (size_t k = c + 1; k < end; ++k)
+      if (fm_less(heap_[k], heap_[m])) m = k;
+    if (!fm_less(heap_[m], last)) break;
+    heap_[i] = heap_[m];
+    i = m;
+  }
+  heap_[i] = last;
+  return top;
+}
+
+void FastMarching::start(const Grid<uint8_t>& blocked, const std::vector<Cell>& goals,
+                         Grid<float>& out) {
+  blocked_ = &blocked;
+  out_ = &out;
+  out.assign(blocked.rows, blocked.cols, kUnreachable);
   const size_t n = blocked.data.size();
-  const float inf = kUnreachable;
-  t_.assign(n, inf);
+  t_.assign(n, kUnreachable);
   known_.assign(n, 0);
   heap_.clear();
   settled_ = 0;
-  // A 4-ary min-heap on (value, index): a strict total order over distinct entries, so any exact
-  // priority queue pops them in one and the same order (the results do not depend on the heap),
-  // and a 4-ary one does it with fewer cache misses than std::push_heap/pop_heap's binary one.
-  using Item = std::pair<float, uint32_t>;
-  auto less = [](const Item& a, const Item& b) {
-    return a.first < b.first || (a.first == b.first && a.second < b.second);
-  };
-  auto push = [&](Item x) {
-    size_t i = heap_.size();
-    heap_.push_back(x);
-    while (i > 0) {
-      const size_t p = (i - 1) / 4;
-      if (!less(x, heap_[p])) break;
-      heap_[i] = heap_[p];
-      i = p;
-    }
-    heap_[i] = x;
-  };
-  auto pop = [&]() {
-    const Item top = heap_.front();
-    const Item last = heap_.back();
-    heap_.pop_back();
-    const size_t size = heap_.size();
-    if (size == 0) return top;
-    size_t i = 0;
-    for (;;) {
-      const size_t c = 4 * i + 1;
-      if (c >= size) break;
-      size_t m = c;
-      const size_t end = std::min(c + 4, size);
-      for (size_t k = c + 1; k < end; ++k)
-        if (less(heap_[k], heap_[m])) m = k;
-      if (!less(heap_[m], last)) break;
-      heap_[i] = heap_[m];
-      i = m;
-    }
-    heap_[i] = last;
-    return top;
-  };
   for (const Cell& g : goals) {
     if (!blocked.inside(g)) continue;
     const uint32_t i = static_cast<uint32_t>(blocked.index(g));
@@ -212,9 +216,21 @@ void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& go
     t_[i] = 0.f;
     push({0.f, i});
   }
-  const int64_t stop = stop_at != nullptr && blocked.inside(*stop_at)
-                           ? static_cast<int64_t>(blocked.index(*stop_at))
-                           : -1;
+}
+
+float FastMarching::next_value() {
+  while (!heap_.empty()) {
+    const auto& top = heap_.front();
+    if (!known_[top.second] && !(top.first > t_[top.second])) return top.first;
+    pop();  // a stale entry
+  }
+  return kUnreachable;
+}
+
+int64_t FastMarching::settle_next() {
+  const Grid<uint8_t>& blocked = *blocked_;
+  const int rows = blocked.rows, cols = blocked.cols;
+  const float inf = kUnreachable;
   const float* t = t_.data();
   const uint8_t* known = known_.data();
   auto kt = [&](uint32_t i) { return known[i] ? t[i] : inf; };
@@ -223,8 +239,7 @@ void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& go
     if (known_[cur] || tv > t_[cur]) continue;
     known_[cur] = 1;
     ++settled_;
-    out.data[cur] = tv;
-    if (static_cast<int64_t>(cur) == stop) break;
+    out_->data[cur] = tv;
     const int r = static_cast<int>(cur) / cols, c = static_cast<int>(cur) % cols;
     for (int k = 0; k < 4; ++k) {
       const int nr = r + kDr[k], nc = c + kDc[k];
@@ -244,7 +259,19 @@ void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& go
         push({nt, ni});
       }
     }
+    return static_cast<int64_t>(cur);
   }
+  return -1;
+}
+
+void FastMarching::run(const Grid<uint8_t>& blocked, const std::vector<Cell>& goals,
+                       Grid<float>& out, const Cell* stop_at) {
+  start(blocked, goals, out);
+  const int64_t stop = stop_at != nullptr && blocked.inside(*stop_at)
+                           ? static_cast<int64_t>(blocked.index(*stop_at))
+                           : -1;
+  for (int64_t cur; (cur = settle_next()) >= 0;)
+    if (cur == stop) break;
 }
 
 std::optional<std::vector<Cell>> descend(const Grid<float>& field, const Grid<uint8_t>& blocked,

@@ -169,9 +169,10 @@ class NearestTargetSelector : public GoalSelector {
  private:
   bool stop_rule(StepContext& ctx) const;
   bool approach(StepContext& ctx, GoalChoice& out);
-  void frontier(StepContext& ctx, GoalChoice& out) const;
+  void frontier(StepContext& ctx, GoalChoice& out);
   NearestTargetConfig config_;
-  Grid<uint8_t> mark_;  ///< approach cells of the current step (reused)
+  Grid<uint8_t> mark_;    ///< approach cells of the current step (reused)
+  Grid<uint8_t> wanted_;  ///< eligible frontier cells of the current step (reused)
 };
 
 /// Navigation "oracle-follower" and the shared greedy follower (greedy_follower.hpp).

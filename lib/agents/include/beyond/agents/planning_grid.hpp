@@ -28,7 +28,8 @@ class PlanningGrid {
   void free_disc(const Cell& local, int radius_cells);
   /// The whole pipeline of the map-based ObjectNav pipelines: crop to the known region of both
   /// maps and the agent (margin 12 cells, unknown free), inflate, clearance, free the agent's
-  /// disc of the inflation radius and its own cell.
+  /// disc of the inflation radius and its own cell, and start the agent's fast-marching front
+  /// (from_agent(): settled lazily, see below).
   void prepare_around_agent(const OccupancyMap& occupancy, const SemanticMap* semantic,
                             const Cell& agent, double inflation_m, double clearance_m);
 
@@ -42,16 +43,25 @@ class PlanningGrid {
   Grid<uint8_t>& inflated() { return inflated_; }
   const Grid<uint8_t>& inflated() const { return inflated_; }
   const Grid<uint8_t>& clear() const { return clear_; }
-  /// A fast-marching field of the agent's distance on inflated() (prepare_around_agent fills it).
+  /// The agent's fast-marching distance on inflated(), as far as it has been settled: cells
+  /// settle in increasing (value, index) order, every settled value is exact, the others read
+  /// kUnreachable. finish_agent_field() settles it all.
   const Grid<float>& from_agent() const { return from_agent_; }
+  void finish_agent_field() { agent_front_.finish(); }
+  /// Settles the agent's field until a cell marked in `wanted` (same size as the grid) is
+  /// settled, and then every cell of that same value (ties): all cells nearer than the nearest
+  /// wanted cell, and all wanted cells at its distance, then read their exact values. False when
+  /// no wanted cell is reachable (the field is then complete).
+  bool settle_agent_field_until(const Grid<uint8_t>& wanted);
   FastMarching& fast_marching() { return fm_; }
 
  private:
   int row0_ = 0, col0_ = 0;
   Grid<uint8_t> blocked_, inflated_, clear_;
   Grid<float> from_agent_;
-  Inflater inflater_;  ///< buffers reused step after step
-  FastMarching fm_;    ///< likewise
+  Inflater inflater_;         ///< buffers reused step after step
+  FastMarching fm_;           ///< likewise
+  FastMarching agent_front_;  ///< the agent's field, settled on demand
 };
 
 }  // namespace beyond

@@ -106,7 +106,25 @@ class FastMarching {
   /// Cells whose value became final in the last run() (for benchmarks).
   size_t last_settled() const { return settled_; }
 
+  /// The resumable form of run(): start() seeds the front (out all kUnreachable); each
+  /// settle_next() makes the next cell's value final in `out` — cells settle in increasing
+  /// (value, index) order, so stopping anywhere leaves every settled value exact — and returns
+  /// its index (-1 once the front is exhausted). `blocked` and `out` must outlive the front.
+  void start(const Grid<uint8_t>& blocked, const std::vector<Cell>& goals, Grid<float>& out);
+  int64_t settle_next();
+  /// The value the next settle_next() will settle (kUnreachable when exhausted).
+  float next_value();
+  /// Settles every remaining cell.
+  void finish() {
+    while (settle_next() >= 0) {
+    }
+  }
+
  private:
+  void push(std::pair<float, uint32_t> x);
+  std::pair<float, uint32_t> pop();
+  const Grid<uint8_t>* blocked_ = nullptr;
+  Grid<float>* out_ = nullptr;
   std::vector<float> t_;
   std::vector<uint8_t> known_;
   std::vector<std::pair<float, uint32_t>> heap_;
