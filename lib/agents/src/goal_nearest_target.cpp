@@ -43,10 +43,25 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
   const auto& targets = ctx.map->target_cells();
   if (targets.empty()) return false;
   PlanningGrid& grid = ctx.grid();
-  grid.finish_agent_field();  // reachability of every candidate
   const GridGeometry& g = ctx.map->occupancy().geometry();
   // Approach cells: free, reachable cells within approach_distance of a target cell.
   const int rad = static_cast<int>(std::floor(config_.approach_distance / g.resolution));
+  // The agent's field as far as the farthest candidate (all of it when one is unreachable):
+  // every value read below is then exact.
+  wanted_.assign(grid.inflated().rows, grid.inflated().cols, 0);
+  size_t candidates = 0;
+  for (const Cell& t : targets) {
+    const Cell tl = grid.local(t);
+    for (int dr = -rad; dr <= rad; ++dr)
+      for (int dc = -rad; dc <= rad; ++dc) {
+        const Cell q{tl.row + dr, tl.col + dc};
+        if (dr * dr + dc * dc > rad * rad || !wanted_.inside(q) || wanted_[q] || grid.clear()[q])
+          continue;
+        wanted_[q] = 1;
+        ++candidates;
+      }
+  }
+  grid.settle_agent_field_all(wanted_, candidates);
   mark_.assign(grid.inflated().rows, grid.inflated().cols, 0);
   for (const Cell& t : targets) {
     const Cell tl = grid.local(t);

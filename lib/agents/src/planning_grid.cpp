@@ -88,3 +88,15 @@ bool PlanningGrid::settle_agent_field_until(const Grid<uint8_t>& wanted) {
 }
 
 }  // namespace beyond
+
+namespace beyond {
+
+void PlanningGrid::settle_agent_field_all(const Grid<uint8_t>& wanted, size_t count) {
+  size_t settled = 0;
+  for (size_t i = 0; i < wanted.data.size(); ++i)
+    settled += wanted.data[i] && std::isfinite(from_agent_.data[i]);
+  for (int64_t cur; settled < count && (cur = agent_front_.settle_next()) >= 0;)
+    settled += wanted.data[static_cast<size_t>(cur)];
+}
+
+}  // namespace beyond

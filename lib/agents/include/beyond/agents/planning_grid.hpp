@@ -53,6 +53,9 @@ class PlanningGrid {
   /// wanted cell, and all wanted cells at its distance, then read their exact values. False when
   /// no wanted cell is reachable (the field is then complete).
   bool settle_agent_field_until(const Grid<uint8_t>& wanted);
+  /// Settles the agent's field until all `count` cells marked in `wanted` are settled (or the
+  /// front is exhausted: the unreachable ones then read kUnreachable, exactly).
+  void settle_agent_field_all(const Grid<uint8_t>& wanted, size_t count);
   FastMarching& fast_marching() { return fm_; }
 
  private:
