@@ -94,6 +94,12 @@ bool read_bool(const json& v, const std::string& file, const std::string& field)
   return v.get<bool>();
 }
 
+std::string read_string(const json& v, const std::string& file, const std::string& field,
+                        const std::string& expected) {
+  if (!v.is_string()) fail(file, field, shown(v) + " is not a string", expected);
+  return v.get<std::string>();
+}
+
 std::string read_choice(const json& v, const std::string& file, const std::string& field,
                         const std::vector<std::string>& values) {
   if (!v.is_string()) fail(file, field, shown(v) + " is not a string", one_of(values));

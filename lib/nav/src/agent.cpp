@@ -89,12 +89,8 @@ json to_json(const AgentSpec& a) {
 AgentSpec agent_spec_from_json(const json& j, const std::string& source) {
   const json scalars = agent_spec_params().table_part(j, source, "", {"name"});
   AgentSpec a;
-  if (j.contains("name")) {
-    if (!j["name"].is_string())
-      params_detail::fail(source, "name", params_detail::shown(j["name"]) + " is not a string",
-                          "a non-empty string");
-    a.name = j["name"].get<std::string>();
-  }
+  if (j.contains("name"))
+    a.name = params_detail::read_string(j["name"], source, "name", "a non-empty string");
   agent_spec_params().read(scalars, source, "", a);
   a.validate(source);
   return a;

@@ -165,12 +165,8 @@ json to_json(const SensorSpec& s) {
 SensorSpec sensor_spec_from_json(const json& j, const std::string& source) {
   const json scalars = sensor_spec_params().table_part(j, source, "", {"name", "proximity"});
   SensorSpec s = sensor_preset("fast");
-  if (j.contains("name")) {
-    if (!j["name"].is_string())
-      params_detail::fail(source, "name", params_detail::shown(j["name"]) + " is not a string",
-                          "a non-empty string");
-    s.name = j["name"].get<std::string>();
-  }
+  if (j.contains("name"))
+    s.name = params_detail::read_string(j["name"], source, "name", "a non-empty string");
   sensor_spec_params().read(scalars, source, "", s);
   if (j.contains("proximity"))
     proximity_spec_params().read(j["proximity"], source, "proximity.", s.proximity);

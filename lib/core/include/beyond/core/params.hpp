@@ -46,6 +46,9 @@ double read_number(const json& v, const std::string& file, const std::string& fi
 long long read_integer(const json& v, const std::string& file, const std::string& field,
                        long long lo, long long hi);
 bool read_bool(const json& v, const std::string& file, const std::string& field);
+/// Any string; `expected` names what the field holds in the error ("a string").
+std::string read_string(const json& v, const std::string& file, const std::string& field,
+                        const std::string& expected = "a string");
 std::string read_choice(const json& v, const std::string& file, const std::string& field,
                         const std::vector<std::string>& values);
 }  // namespace params_detail
@@ -118,9 +121,7 @@ class ParamTable {
   Self& text(const char* key, std::string T::*field, const char* doc) {
     Row r{key, "string", "any string", "", doc, {}, {}, {}};
     r.read = [=](const json& v, const std::string& file, const std::string& f, T& out) {
-      if (!v.is_string())
-        params_detail::fail(file, f, params_detail::shown(v) + " is not a string", "a string");
-      out.*field = v.get<std::string>();
+      out.*field = params_detail::read_string(v, file, f);
     };
     r.write = [=](const T& v) { return json(v.*field); };
     r.check = [](const T&, const std::string&, const std::string&) {};
