@@ -6,13 +6,15 @@ SEED     ?= 1
 CMAKE_FLAGS ?=
 
 # Debian packages the build needs (headers + libraries + tools); python3 + python3-numpy for the
-# external agents' Python client (python/beyond_agent.py) and its tests.
+# external agents' Python client (python/beyond_agent.py) and its tests; libtorch-dev (CPU) for
+# lib/learn, with OpenBLAS (OpenMP build) as the BLAS alternative instead of the slow reference
+# BLAS; libssl-dev for the models' sha256.
 DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev \
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
             libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev \
-            python3 python3-numpy
+            python3 python3-numpy libtorch-dev libopenblas0-openmp libssl-dev
 
-.PHONY: all deps build test test-slurm demo bench format clean install
+.PHONY: all deps build test test-slurm demo models bench format clean install
 
 all: build
 
@@ -69,6 +71,19 @@ demo: build
 	done; done
 	$(BEYOND) report --runs runs/demo --out reports/demo --thresholds reports/demo-thresholds.json
 	@echo "report: reports/demo/index.html"
+
+# The shipped models (models/*, each with card.json and its sha256), trained here from scratch on
+# houses of their own (train split, another seed than the demo's: never the test houses). Long:
+# about an hour on 2 cores. `make demo` and CI never train; they use the committed models.
+# Interrupted? The same command with RESUME=--resume continues from the checkpoint.
+TRAIN_SEED ?= 1001
+RESUME     ?=
+models: build
+	$(BEYOND) gen-scenes --out datasets/train --count 8 --train 8 --seed $(TRAIN_SEED)
+	$(BEYOND) gen-episodes --scenes datasets/train --split train --spec episodes/specs/demo.json --out episodes/train --seed $(TRAIN_SEED)
+	$(BEYOND) train goal-net --config small --episodes episodes/train/set3 --scenes-dir datasets \
+	  --out models/goalnet-small --steps 1400 --rounds 2 --max-episodes 0 --record-every 2 \
+	  --threads 2 --seed 1 --val-every 200 --checkpoint-every 50 $(RESUME)
 
 # The C++ package (headers, static libraries, lib/cmake/beyond, the beyond binary) under PREFIX.
 PREFIX ?= /usr/local

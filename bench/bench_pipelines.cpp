@@ -1,11 +1,13 @@
-// Steps per second of the modular pipelines (frontier, beyond-oracle) on a demo house, with the
-// share of time per module: render (the evaluator's sensors), perception noise, localisation,
+// Steps per second of the modular pipelines (frontier, beyond-oracle, beyond) on a demo house, with
+// the share of time per module: render (the evaluator's sensors), perception noise, localisation,
 // mapping (projection + semantic and occupancy updates) and planning (goal selection and
 // navigation), from the agents' own steady_clock accounting (modules.hpp). One thread.
 //
 // Usage: bench_pipelines [EPISODES_DIR [SCENES_DIR [MAX_EPISODES]]]
 //   defaults: <source>/episodes/demo/set0, <source>/datasets, 24 (generate them with `make demo`)
-// Set BENCH_VERBOSE=1 to print each episode's outcome and the agent's stop reason.
+// Set BENCH_VERBOSE=1 to print each episode's outcome and the agent's stop reason, and
+// BENCH_PIPELINES=a,b to choose the pipelines. The learned pipelines' network time is in
+// "planning" (goal selection).
 #include <beyond/agents/modular_agent.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/table.hpp>
@@ -74,7 +76,25 @@ int main(int argc, char** argv) {
   t.header = {"pipeline",   "episodes",     "steps",   "steps/s",  "render",
               "perception", "localisation", "mapping", "planning", "success"};
   t.align = "lrrrrrrrrr";
-  for (const std::string name : {"frontier", "beyond-oracle"}) {
+  // BENCH_PIPELINES="a,b,...": the pipelines to run (default frontier, beyond-oracle, and the
+  // learned beyond when its model is there).
+  std::vector<std::string> names = {"frontier", "beyond-oracle"};
+  if (const char* env = std::getenv("BENCH_PIPELINES"); env != nullptr && *env != '\0') {
+    names.clear();
+    std::string cur;
+    for (const char* p = env;; ++p) {
+      if (*p == ',' || *p == '\0') {
+        if (!cur.empty()) names.push_back(cur);
+        cur.clear();
+        if (*p == '\0') break;
+      } else {
+        cur += *p;
+      }
+    }
+  } else if (fs::exists(fs::path(BEYOND_SOURCE_DIR) / "models/goalnet-small/card.json", ec)) {
+    names.push_back("beyond");
+  }
+  for (const std::string& name : names) {
     std::unique_ptr<Agent> made = make_agent(resolve_pipeline(name));
     auto* agent = dynamic_cast<ModularAgent*>(made.get());
     if (agent == nullptr) continue;

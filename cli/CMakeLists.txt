@@ -12,7 +12,7 @@ add_custom_target(beyond_revision
 add_dependencies(beyond beyond_revision)
 target_include_directories(beyond PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Link every module that exists.
-foreach(module core scene nav render task episodes mapping agents learn eval report)
+foreach(module core scene nav render task episodes mapping agents eval report learn)
   if(TARGET beyond_${module})
     target_link_libraries(beyond PRIVATE beyond::${module})
   endif()

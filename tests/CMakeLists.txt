@@ -6,6 +6,7 @@ include(GoogleTest)
 set(BEYOND_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set(BEYOND_TEST_FIXTURE_DEPS_eval episodes)    # episode sets generated for the runs under test
 set(BEYOND_TEST_FIXTURE_DEPS_cli core)         # the binary is what cli tests run
+set(BEYOND_TEST_FIXTURE_DEPS_learn episodes)   # episode sets the trainer rolls
 foreach(module core scene nav render task episodes mapping agents learn eval report cli)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(srcs)

@@ -1,5 +1,6 @@
 // PrivilegedHandle on a running task: every query against the task's own answer.
 #include <beyond/agents/agent.hpp>
+#include <beyond/nav/geodesic.hpp>
 #include <beyond/task/objectnav_task.hpp>
 
 #include "../task/sim_test_scenes.hpp"
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 using namespace beyond;
 using namespace beyond::test;
@@ -210,4 +212,44 @@ TEST(PipelinePrivileges, BeyondOracleNeverAsksForTheObjectGoal) {
                                                 "frontier-privileged.json"));
   const PrivilegedUsage f = usage_of(*frontier, 40);
   EXPECT_EQ(f.goal_queries() + f.path_distance + f.simulate + f.is_navigable + f.start + f.path, 0);
+}
+
+// The teacher's label: the goal point nearest by geodesic distance from the agent, checked
+// against independent single-source exact fields of each view point.
+TEST(PrivilegedHandle, NearestGoalPointIsTheGeodesicallyNearestViewPoint) {
+  EpisodeDataset d;
+  ObjectGoal g;
+  g.object_id = 7;
+  g.object_category = "chair";
+  g.position = Vec3d(5, 0.45, 3.2);
+  const std::vector<Vec3f> points = {on_floor(5, 4), on_floor(2, 8)};
+  for (const Vec3f& p : points) {
+    ViewPoint v;
+    v.position = p.cast<double>();
+    g.view_points.push_back(v);
+  }
+  d.goals_by_category[goals_key("walls.glb", "chair")] = {g};
+  const TriMesh& mesh = wall_navmesh().walkable_mesh();
+  const GoalFields two(mesh, d, "walls.glb");
+  std::vector<std::unique_ptr<GeodesicField>> single;
+  for (const Vec3f& p : points)
+    single.push_back(std::make_unique<GeodesicField>(mesh, std::vector<Vec3f>{p}));
+  ObjectNavTask task(wall_navmesh(), two);
+  const PrivilegedHandle h(task);
+  int seen[2] = {0, 0};
+  for (const Vec3f& start : {on_floor(7, 7), on_floor(3, 7), on_floor(5, 5), on_floor(2.5f, 6)}) {
+    ASSERT_TRUE(task.reset(chair_episode(start, 0.0)));
+    const auto got = h.nearest_goal_point();
+    ASSERT_TRUE(got.has_value());
+    const double d0 = single[0]->distance(task.state().position).distance;
+    const double d1 = single[1]->distance(task.state().position).distance;
+    const int want = d0 <= d1 ? 0 : 1;
+    ++seen[want];
+    EXPECT_LT((got->cast<float>() - points[static_cast<size_t>(want)]).norm(), 1e-3)
+        << "from (" << start.x() << ", " << start.z() << "): d0 " << d0 << ", d1 " << d1;
+  }
+  EXPECT_GT(seen[0], 0);
+  EXPECT_GT(seen[1], 0);
+  EXPECT_EQ(h.usage().nearest_goal_point, 4);
+  EXPECT_EQ(h.usage().goal_queries(), 4);
 }

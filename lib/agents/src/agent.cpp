@@ -29,6 +29,13 @@ GeodesicResult PrivilegedHandle::distance_to_goal() const {
   return task_->distance_to_goal();
 }
 
+std::optional<Vec3d> PrivilegedHandle::nearest_goal_point() const {
+  ++usage_.nearest_goal_point;
+  const GeodesicResult r = task_->distance_to_goal();
+  if (!r.ok() || r.nearest_source < 0) return std::nullopt;
+  return task_->goal_source_point(r.nearest_source);
+}
+
 GeodesicResult PrivilegedHandle::distance_from(const Vec3f& p) const {
   ++usage_.distance_from;
   return task_->distance_from(p);

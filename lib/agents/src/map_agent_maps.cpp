@@ -3,6 +3,7 @@
 #include <beyond/agents/modules.hpp>
 #include <beyond/agents/registry.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace beyond {
@@ -28,10 +29,47 @@ const ParamTable<MapConfig>& map_table() {
         .number("band_below", &MapConfig::band_below, 0, 5, "m",
                 "semantic points kept down to camera height - band_below")
         .number("band_above", &MapConfig::band_above, 0, 5, "m",
-                "semantic points kept up to camera height + band_above");
+                "semantic points kept up to camera height + band_above")
+        .choice("channels", &MapConfig::channels, {"scene", "fixed"},
+                "label -> channel: the scene's labels in order, or one fixed class list "
+                "(fixed_map_classes, for learned goal networks)");
     return table;
   }();
   return t;
+}
+
+const std::vector<std::string>& fixed_map_classes() {
+  static const std::vector<std::string> names = {"chair",
+                                                 "potted plant",
+                                                 "couch",
+                                                 "bed",
+                                                 "dining table",
+                                                 "toilet",
+                                                 "tv",
+                                                 "refrigerator",
+                                                 "bathtub",
+                                                 "bench",
+                                                 "box",
+                                                 "cabinet",
+                                                 "coffee table",
+                                                 "counter",
+                                                 "desk",
+                                                 "dresser",
+                                                 "dryer",
+                                                 "lamp",
+                                                 "microwave",
+                                                 "mirror",
+                                                 "nightstand",
+                                                 "picture",
+                                                 "shelf",
+                                                 "shower",
+                                                 "sink",
+                                                 "stove",
+                                                 "tv stand",
+                                                 "wardrobe",
+                                                 "washing machine",
+                                                 "workbench"};
+  return names;
 }
 
 const ParamTable<MapConfig>& occupancy_map_table() {
@@ -88,18 +126,33 @@ void AgentMaps::reset(const EpisodeInfo& info) {
   for (size_t i = 0; i < labels.size(); ++i)
     is_target[i] = info.target_labels.size() == labels.size() ? info.target_labels[i]
                                                               : labels[i] == info.target_category;
-  // Channels: labels in order; the target labels first when there are more labels than
-  // semantic channels, so the target is always mapped.
   label_channels_.channel.assign(labels.size(), -1);
   label_channels_.confidence.assign(labels.size(), 1.f);
   const int cap = semantic_->config().semantic_channels;
-  int next = 0;
-  for (int pass = 0; pass < 2; ++pass)
+  if (config_.channels == "fixed") {
+    // One class list for every scene (a target label feeds its goal class's channel).
+    const auto& names = fixed_map_classes();
+    auto index_of = [&](const std::string& name) {
+      const auto it = std::find(names.begin(), names.end(), name);
+      const int k = static_cast<int>(it - names.begin());
+      return it == names.end() || k >= cap ? -1 : k;
+    };
     for (size_t i = 0; i < labels.size(); ++i) {
-      const bool first_pass = n > cap ? is_target[i] != 0 : true;
-      if ((pass == 0) != first_pass || label_channels_.channel[i] >= 0 || next >= cap) continue;
-      label_channels_.channel[i] = next++;
+      int ch = index_of(labels[i]);
+      if (ch < 0 && is_target[i]) ch = index_of(info.target_category);
+      label_channels_.channel[i] = ch;
     }
+  } else {
+    // Channels: labels in order; the target labels first when there are more labels than
+    // semantic channels, so the target is always mapped.
+    int next = 0;
+    for (int pass = 0; pass < 2; ++pass)
+      for (size_t i = 0; i < labels.size(); ++i) {
+        const bool first_pass = n > cap ? is_target[i] != 0 : true;
+        if ((pass == 0) != first_pass || label_channels_.channel[i] >= 0 || next >= cap) continue;
+        label_channels_.channel[i] = next++;
+      }
+  }
   for (size_t i = 0; i < labels.size(); ++i)
     if (is_target[i] && label_channels_.channel[i] >= 0)
       target_channels_.push_back(label_channels_.channel[i]);

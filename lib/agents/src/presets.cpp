@@ -14,12 +14,27 @@ const std::vector<std::pair<std::string, std::string>>& builtin_preset_sources()
 
 namespace {
 
+std::vector<std::pair<std::string, std::string>>& added_presets() {
+  static std::vector<std::pair<std::string, std::string>> v;
+  return v;
+}
+
+/// The embedded presets and those other libraries added, sorted by name.
+std::vector<std::pair<std::string, std::string>> all_preset_sources() {
+  auto all = builtin_preset_sources();
+  all.insert(all.end(), added_presets().begin(), added_presets().end());
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
 const ParamTable<ActuationNoise>& actuation_table() {
   return actuation_noise_params();
 }
 
 const std::string* builtin_source(const std::string& name) {
   for (const auto& [n, text] : builtin_preset_sources())
+    if (n == name) return &text;
+  for (const auto& [n, text] : added_presets())
     if (n == name) return &text;
   return nullptr;
 }
@@ -78,8 +93,13 @@ json to_json(const PipelinePreset& p) {
 
 std::vector<std::string> builtin_pipelines() {
   std::vector<std::string> out;
-  for (const auto& [name, text] : builtin_preset_sources()) out.push_back(name);
+  for (const auto& [name, text] : all_preset_sources()) out.push_back(name);
   return out;
+}
+
+bool add_builtin_preset(const std::string& name, const std::string& json_text) {
+  added_presets().emplace_back(name, json_text);
+  return true;
 }
 
 std::vector<std::string> agent_names() {

@@ -226,6 +226,11 @@ GeodesicResult ObjectNavTask::goal_distance(const Vec3f& p) const {
   return goal_->field.distance(p);
 }
 
+std::optional<Vec3d> ObjectNavTask::goal_source_point(int source) const {
+  if (!goal_) return std::nullopt;
+  return goal_->field.source_point(source);
+}
+
 std::optional<double> ObjectNavTask::object_distance(const Vec3f& p) const {
   std::optional<double> best;
   for (const Aabb& b : goal_boxes_) {
@@ -310,6 +315,11 @@ GeodesicResult PointNavTask::goal_distance(const Vec3f& p) const {
     return r;
   }
   return field_->distance(p);
+}
+
+std::optional<Vec3d> PointNavTask::goal_source_point(int source) const {
+  if (!field_) return std::nullopt;
+  return field_->source_point(source);
 }
 
 std::optional<double> PointNavTask::object_distance(const Vec3f& p) const {

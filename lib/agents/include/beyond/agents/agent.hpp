@@ -92,9 +92,12 @@ class Agent {
 /// pipeline really uses).
 struct PrivilegedUsage {
   int pose = 0, distance_to_goal = 0, distance_from = 0, simulate = 0, best_next_action = 0,
-      path_distance = 0, path = 0, is_navigable = 0, start = 0;
-  /// Calls that reveal the object goal: pose, distance_to_goal, distance_from, best_next_action.
-  int goal_queries() const { return pose + distance_to_goal + distance_from + best_next_action; }
+      path_distance = 0, path = 0, is_navigable = 0, start = 0, nearest_goal_point = 0;
+  /// Calls that reveal the object goal: pose, distance_to_goal, distance_from, best_next_action,
+  /// nearest_goal_point.
+  int goal_queries() const {
+    return pose + distance_to_goal + distance_from + best_next_action + nearest_goal_point;
+  }
 };
 
 /// Ground-truth queries on one running ObjectNav task (the only door to it an agent gets).
@@ -109,6 +112,10 @@ class PrivilegedHandle {
   GeodesicResult distance_to_goal() const;
   /// The same from any point (e.g. a simulated one).
   GeodesicResult distance_from(const Vec3f& p) const;
+  /// The goal point nearest by geodesic distance from the current position (for ObjectNav the
+  /// view point of a goal object that distance_to_goal() measures to; world frame): the teacher's
+  /// label when training a goal network. nullopt when the goal is unreachable or off the mesh.
+  std::optional<Vec3d> nearest_goal_point() const;
   /// The state after `action` from `s`, simulated on the navmesh exactly as the Simulator moves.
   AgentState simulate(const AgentState& s, Action action) const;
   /// The task's success distance (m).
@@ -155,6 +162,9 @@ PipelinePreset resolve_pipeline(const std::string& name_or_file);
 PipelinePreset pipeline_from_json(const json& j, const std::string& source);
 /// The built-in preset names, sorted.
 std::vector<std::string> builtin_pipelines();
+/// Adds a built-in preset from another library (its modules' presets, e.g. lib/learn's learned
+/// pipelines), from a static initialiser: it is then listed and resolved like the embedded ones.
+bool add_builtin_preset(const std::string& name, const std::string& json_text);
 /// The registered agent modules, sorted.
 std::vector<std::string> agent_names();
 /// A new agent for `preset`. Throws UsageError when the agent needs the privileged handle and

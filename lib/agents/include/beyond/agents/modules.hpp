@@ -119,7 +119,15 @@ struct MapConfig {
   double agent_radius = 0.18;  ///< footprint and collision marking (m)
   double agent_height = 0.88;  ///< points up to this height are obstacles (m)
   bool semantic = true;        ///< keep the semantic map ("occupancy": false)
+  /// Which semantic channel a label feeds: "scene" (the scene's labels in order, the target's
+  /// first when they do not all fit) or "fixed" (fixed_map_classes(): the same class is the same
+  /// channel in every scene, what a learned goal network needs).
+  std::string channels = "scene";
 };
+/// The 30 class names of the "fixed" channel assignment, channel i = name i: the demo goal
+/// classes first, then the procedural houses' other categories. A label whose name is not in it
+/// is not mapped, except a target label, which feeds its goal class's channel when that is in it.
+const std::vector<std::string>& fixed_map_classes();
 const ParamTable<MapConfig>& map_table();
 const ParamTable<MapConfig>& occupancy_map_table();
 

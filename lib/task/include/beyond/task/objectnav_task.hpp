@@ -130,6 +130,9 @@ class NavTask {
   GeodesicResult distance_to_goal() const;
   /// The same distance from any point p (what distance_to_goal() measures from the agent).
   GeodesicResult distance_from(const Vec3f& p) const { return goal_distance(p); }
+  /// Goal point `source` of the goal's field (GeodesicResult::nearest_source), world frame;
+  /// nullopt when there is no such source.
+  virtual std::optional<Vec3d> goal_source_point(int source) const = 0;
   /// The state right after the last reset (the agent on the navmesh, start heading).
   const AgentState& start_state() const { return start_; }
   /// The success distance of the current episode (m).
@@ -192,6 +195,9 @@ class ObjectNavTask : public NavTask {
   GeodesicResult goal_distance(const Vec3f& p) const override;
   std::optional<double> object_distance(const Vec3f& p) const override;
 
+ public:
+  std::optional<Vec3d> goal_source_point(int source) const override;
+
  private:
   const GoalFields* fields_;
   ObjectBoxes boxes_;
@@ -250,6 +256,9 @@ class PointNavTask : public NavTask {
   GeodesicResult goal_distance(const Vec3f& p) const override;
   std::optional<double> object_distance(const Vec3f& p) const override;
   double episode_success_distance() const override;
+
+ public:
+  std::optional<Vec3d> goal_source_point(int source) const override;
 
  private:
   std::unique_ptr<PointGoalFields> own_fields_;

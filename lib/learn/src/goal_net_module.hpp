@@ -1,0 +1,40 @@
+#pragma once
+// Internal: the torch modules of the goal network (only lib/learn/src includes torch).
+#include <beyond/learn/goal_net.hpp>
+
+#include <torch/torch.h>
+
+#include <string>
+
+namespace beyond {
+
+struct EncoderBlockImpl : torch::nn::Module {
+  EncoderBlockImpl(int in, int out, bool separable, const std::string& norm);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::nn::Conv2d pointwise{nullptr}, spatial{nullptr};
+  torch::nn::AnyModule normalise;
+};
+TORCH_MODULE(EncoderBlock);
+
+struct GoalNetModuleImpl : torch::nn::Module {
+  explicit GoalNetModuleImpl(const GoalNetConfig& c);
+  /// map [B, C, S, S] float, yaw [B, 1] float, cls [B] int64 -> [B, 2] in (0, 1).
+  torch::Tensor forward(const torch::Tensor& map, const torch::Tensor& yaw,
+                        const torch::Tensor& cls);
+  torch::nn::Sequential encoder;
+  torch::nn::Linear orientation{nullptr}, fc1{nullptr}, fc2{nullptr};
+  torch::nn::Embedding embedding{nullptr};
+};
+TORCH_MODULE(GoalNetModule);
+
+struct GoalNet::Impl {
+  GoalNetConfig config;
+  GoalNetModule net{nullptr};
+};
+
+/// at::set_num_threads(1) once on the calling thread (inference inside evaluation workers).
+void pin_torch_threads_here();
+/// The first line of a (torch) message.
+std::string first_line(const std::string& s);
+
+}  // namespace beyond

@@ -1,0 +1,313 @@
+// `beyond train goal-net` (train_goal_net.hpp): rounds of teacher rollouts, the optimiser loop,
+// validation, checkpoints, resume, the log, the curve and the card.
+#include "goal_net_module.hpp"
+
+#include <beyond/core/error.hpp>
+#include <beyond/core/log.hpp>
+#include <beyond/core/rng.hpp>
+#include <beyond/learn/train_goal_net.hpp>
+#include <beyond/report/plots.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+namespace beyond {
+
+namespace {
+
+struct Batch {
+  torch::Tensor map, yaw, cls, target;
+};
+
+/// The batch of samples idx; with `rng`, each sample under a random symmetry of the square map
+/// (the 8 rotations and reflections: the houses have no preferred orientation).
+Batch make_batch(const std::vector<GoalSample>& samples, const std::vector<size_t>& idx,
+                 const GoalNetConfig& c, Rng* rng = nullptr) {
+  const int64_t b = static_cast<int64_t>(idx.size());
+  const int64_t per = static_cast<int64_t>(c.channels) * c.input_size * c.input_size;
+  Batch out;
+  out.map = torch::zeros({b, c.channels, c.input_size, c.input_size}, torch::kFloat32);
+  out.yaw = torch::zeros({b, 1}, torch::kFloat32);
+  out.cls = torch::zeros({b}, torch::kInt64);
+  out.target = torch::zeros({b, 2}, torch::kFloat32);
+  float* m = out.map.data_ptr<float>();
+  auto y = out.yaw.accessor<float, 2>();
+  auto k = out.cls.accessor<int64_t, 1>();
+  auto t = out.target.accessor<float, 2>();
+  for (int64_t i = 0; i < b; ++i) {
+    const GoalSample& s = samples[idx[static_cast<size_t>(i)]];
+    if (s.map.channels != c.channels || s.map.size != c.input_size)
+      throw UsageError("goal-net samples of " + std::to_string(s.map.channels) + "x" +
+                       std::to_string(s.map.size) + "^2 do not fit config " + c.name);
+    const int sym = rng != nullptr ? static_cast<int>(rng->below(8)) : 0;
+    const GoalSample a = sym != 0 ? transformed(s, sym) : GoalSample{};
+    const GoalSample& x = sym != 0 ? a : s;
+    x.map.to_dense(m + i * per);
+    y[i][0] = x.yaw;
+    k[i] = std::clamp<int64_t>(x.class_index, 0, static_cast<int64_t>(c.classes.size()));
+    t[i][0] = x.u;
+    t[i][1] = x.v;
+  }
+  // Channels-last: oneDNN's convolutions train about 2x faster on it than on NCHW here.
+  out.map = out.map.contiguous(at::MemoryFormat::ChannelsLast);
+  return out;
+}
+
+std::unique_ptr<torch::optim::Optimizer> make_optimizer(GoalNetModule& net, const GoalNetConfig& c,
+                                                        double lr) {
+  if (c.optimizer == "sgd")
+    return std::make_unique<torch::optim::SGD>(net->parameters(), torch::optim::SGDOptions(lr));
+  return std::make_unique<torch::optim::Adam>(net->parameters(), torch::optim::AdamOptions(lr));
+}
+
+struct Checkpoint {
+  fs::path dir;
+  fs::path state() const { return dir / "state.json"; }
+};
+
+void save_checkpoint(const Checkpoint& ck, GoalNetModule& net, torch::optim::Optimizer& opt,
+                     int step) {
+  fs::create_directories(ck.dir);
+  const fs::path w = ck.dir / ("model." + std::to_string(step) + ".pt");
+  const fs::path o = ck.dir / ("optim." + std::to_string(step) + ".pt");
+  torch::save(net, w.string());
+  torch::serialize::OutputArchive archive;
+  opt.save(archive);
+  archive.save_to(o.string());
+  // The state names the files: it is replaced last (atomically), so a kill at any moment leaves
+  // a consistent checkpoint.
+  json prev;
+  if (fs::exists(ck.state())) prev = read_json(ck.state());
+  write_json(
+      ck.state(),
+      json{{"step", step}, {"model", w.filename().string()}, {"optimizer", o.filename().string()}});
+  if (prev.is_object() && prev.contains("model")) {
+    if (prev["model"] != w.filename().string())
+      fs::remove(ck.dir / prev["model"].get<std::string>());
+    if (prev["optimizer"] != o.filename().string())
+      fs::remove(ck.dir / prev["optimizer"].get<std::string>());
+  }
+}
+
+int load_checkpoint(const Checkpoint& ck, GoalNetModule& net, torch::optim::Optimizer& opt) {
+  const json st = read_json(ck.state());
+  try {
+    torch::load(net, (ck.dir / st.at("model").get<std::string>()).string());
+    torch::serialize::InputArchive archive;
+    archive.load_from((ck.dir / st.at("optimizer").get<std::string>()).string());
+    opt.load(archive);
+    return st.at("step").get<int>();
+  } catch (const std::exception& e) {
+    throw InputError(ck.state().string(), "",
+                     std::string("cannot resume from the checkpoint: ") + first_line(e.what()));
+  }
+}
+
+void append_line(const fs::path& path, const json& j) {
+  std::ofstream f(path, std::ios::app);
+  f << j.dump() << "\n";
+  if (!f) throw Error(path.string() + ": cannot append to the training log");
+}
+
+/// The log's lines up to (and including) `step`: a resumed run drops lines written after the
+/// checkpoint it resumes from, so the log reads as an uninterrupted run.
+void truncate_log(const fs::path& path, int step) {
+  if (!fs::exists(path)) return;
+  std::ifstream f(path);
+  std::string line, kept;
+  while (std::getline(f, line)) {
+    try {
+      const json j = json::parse(line);
+      if (j.value("step", 0) <= step) kept += line + "\n";
+    } catch (const json::exception&) {
+      break;  // a half line from a kill
+    }
+  }
+  write_file_atomic(path, kept);
+}
+
+void plot_log(const fs::path& log, const fs::path& stem) {
+  if (!gnuplot_available()) {
+    log_warn("gnuplot not found: no loss curve drawn (" + stem.string() + ".png)");
+    return;
+  }
+  LineChart c;
+  c.title = "goal-net training";
+  c.xlabel = "step";
+  c.ylabel = "MSE (normalised map coordinates)";
+  LineSeries train{"train loss", {}, {}}, val{"validation loss", {}, {}};
+  std::ifstream f(log);
+  std::string line;
+  while (std::getline(f, line)) {
+    const json j = json::parse(line);
+    c.x_labels.push_back(std::to_string(j.value("step", 0)));
+    train.y.push_back(j.value("loss", std::nan("")));
+    val.y.push_back(j.contains("val_loss") ? j["val_loss"].get<double>() : std::nan(""));
+  }
+  c.series = {train, val};
+  if (!c.x_labels.empty()) plot_lines(c, stem);
+}
+
+}  // namespace
+
+std::pair<double, double> evaluate_goal_net(GoalNet& gn, const std::vector<GoalSample>& samples) {
+  if (samples.empty()) return {0.0, 0.0};
+  GoalNet::Impl& im = gn.impl();
+  const GoalNetConfig& c = im.config;
+  torch::NoGradGuard no_grad;
+  im.net->eval();
+  double se = 0.0, err = 0.0;
+  for (size_t i = 0; i < samples.size(); i += 32) {
+    std::vector<size_t> idx;
+    for (size_t j = i; j < std::min(samples.size(), i + 32); ++j) idx.push_back(j);
+    const Batch b = make_batch(samples, idx, c);
+    const auto d = im.net->forward(b.map, b.yaw, b.cls) - b.target;
+    se += d.pow(2).sum().item<double>();
+    err += d.pow(2).sum(1).sqrt().sum().item<double>();
+  }
+  const double n = static_cast<double>(samples.size());
+  return {se / (2.0 * n), err / n * c.map_size * c.map_resolution};
+}
+
+GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GoalNetConfig config = GoalNetConfig::preset(o.config);
+  if (o.lr) config.lr = *o.lr;
+  if (o.batch) config.batch = *o.batch;
+  config.validate("train goal-net");
+  if (o.steps < 1) throw UsageError("--steps must be >= 1");
+  if (o.rounds < 1 || o.rounds > 10) throw UsageError("--rounds must be in [1, 10]");
+  if (o.threads < 1) throw UsageError("--threads must be >= 1");
+  if (!fs::exists(o.episodes)) throw InputError(o.episodes.string(), "", "no such episode dataset");
+  const Checkpoint ck{o.out / "checkpoint"};
+  const bool resuming = o.resume && fs::exists(ck.state());
+  if (!o.resume && fs::exists(o.out) && !fs::is_empty(o.out))
+    throw UsageError(o.out.string() +
+                     " is not empty: pass --resume to continue that training, "
+                     "or choose another --out");
+  fs::create_directories(o.out);
+  const fs::path log = o.out / "train_log.jsonl";
+
+  at::set_num_threads(o.threads);
+  GoalNet gn(config, o.seed);
+  GoalNet::Impl& im = gn.impl();
+  auto opt = make_optimizer(im.net, config, config.lr);
+  int step = 0;
+  if (resuming) {
+    step = load_checkpoint(ck, im.net, *opt);
+    truncate_log(log, step);
+    log_info("resuming goal-net training at step " + std::to_string(step));
+  } else {
+    fs::remove(log);
+  }
+
+  std::vector<GoalSample> train, val;
+  json rounds = json::array();
+  GoalNetTrainResult res;
+  double interval_loss = 0.0;
+  int interval_n = 0;
+  Progress progress("train goal-net", static_cast<uint64_t>(o.steps));
+  progress.add(static_cast<uint64_t>(step));
+  for (int r = 0; r < o.rounds; ++r) {
+    const int end_r = static_cast<int>(static_cast<int64_t>(o.steps) * (r + 1) / o.rounds);
+    const double beta = r == 0 ? 1.0 : std::pow(0.5, r);
+    const fs::path rdir = o.out / "rounds" / std::to_string(r);
+    const fs::path tfile = rdir / "samples.bin", vfile = rdir / "val.bin";
+    json rinfo{{"round", r}, {"beta", beta}};
+    if (fs::exists(tfile) && fs::exists(vfile)) {
+      auto t = read_samples(tfile);
+      auto v = read_samples(vfile);
+      rinfo["samples"] = t.size();
+      train.insert(train.end(), t.begin(), t.end());
+      if (r == 0) val = std::move(v);
+      if (fs::exists(rdir / "round.json")) rinfo = read_json(rdir / "round.json");
+    } else {
+      log_info("goal-net round " + std::to_string(r) + ": rolling episodes (beta " +
+               std::to_string(beta) + ")");
+      im.net->eval();
+      RoundSamples rs = roll_goal_samples(o, config, r == 0 ? nullptr : &gn, beta, rdir / "run",
+                                          derive_seed(o.seed, "round/" + std::to_string(r)));
+      at::set_num_threads(o.threads);
+      write_samples(vfile, rs.val);
+      rinfo["samples"] = rs.train.size();
+      rinfo["val_samples"] = rs.val.size();
+      rinfo["episodes"] = rs.episodes;
+      rinfo["driven_success"] = rs.success;
+      write_json(rdir / "round.json", rinfo);
+      write_samples(tfile, rs.train);
+      train.insert(train.end(), rs.train.begin(), rs.train.end());
+      if (r == 0) val = std::move(rs.val);
+    }
+    rounds.push_back(rinfo);
+    if (train.empty()) throw Error("goal-net round " + std::to_string(r) + ": no samples");
+    im.net->train();
+    at::set_num_threads(o.threads);
+    for (; step < end_r; ++step) {
+      Rng rng(derive_seed(o.seed, static_cast<uint64_t>(step)));
+      std::vector<size_t> idx(static_cast<size_t>(config.batch));
+      for (size_t& i : idx) i = rng.below(train.size());
+      const Batch b = make_batch(train, idx, config, o.augment ? &rng : nullptr);
+      opt->zero_grad();
+      auto loss = torch::mse_loss(im.net->forward(b.map, b.yaw, b.cls), b.target);
+      loss.backward();
+      opt->step();
+      interval_loss += loss.item<double>();
+      ++interval_n;
+      const int done = step + 1;
+      progress.add(1, "loss " + std::to_string(interval_loss / interval_n));
+      const bool log_now = done % o.log_every == 0 || done == end_r;
+      if (log_now) {
+        json line{{"step", done},
+                  {"round", r},
+                  {"loss", interval_loss / interval_n},
+                  {"seconds",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+        res.loss = interval_loss / interval_n;
+        if (done % o.val_every == 0 || done == o.steps) {
+          const auto [vl, ve] = evaluate_goal_net(gn, val);
+          im.net->train();
+          line["val_loss"] = vl;
+          line["val_error_m"] = ve;
+        }
+        append_line(log, line);
+        interval_loss = 0.0;
+        interval_n = 0;
+      }
+      if (done % o.checkpoint_every == 0 || done == end_r) save_checkpoint(ck, im.net, *opt, done);
+    }
+  }
+  progress.finish();
+  const auto [vl, ve] = evaluate_goal_net(gn, val);
+  res.steps = step;
+  res.train_samples = train.size();
+  res.val_samples = val.size();
+  res.val_loss = vl;
+  res.val_error_m = ve;
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  json card{{"trained_by", "beyond train goal-net " + o.tool_version},
+            {"data",
+             {{"episodes", o.episodes.string()},
+              {"scenes_dir", o.scenes_dir.string()},
+              {"train_samples", res.train_samples},
+              {"val_samples", res.val_samples},
+              {"record_every", o.record_every},
+              {"max_episodes", o.max_episodes},
+              {"augment", o.augment ? "the 8 symmetries of the square map" : "none"},
+              {"rounds", rounds}}},
+            {"steps", res.steps},
+            {"seed", o.seed},
+            {"threads", o.threads},
+            {"wall_seconds_this_run", res.seconds},
+            {"validation", {{"mse", vl}, {"mean_goal_error_m", ve}}},
+            {"sensor", to_json(o.sensor)},
+            {"body", o.agent.name}};
+  gn.save(o.out, card);
+  plot_log(log, o.out / "loss");
+  return res;
+}
+
+}  // namespace beyond

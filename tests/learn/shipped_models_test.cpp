@@ -1,0 +1,45 @@
+// The committed models (models/*/card.json + model.pt): each file matches its card's sha256,
+// loads, and predicts inside the map. `make models` makes them; nothing here trains.
+#include <beyond/learn/goal_net.hpp>
+#include <beyond/mapping/semantic_map.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace beyond;
+
+TEST(ShippedModels, EachMatchesItsCardLoadsAndPredictsInsideTheMap) {
+  const fs::path models = fs::path(BEYOND_SOURCE_DIR) / "models";
+  ASSERT_TRUE(fs::is_regular_file(models / "goalnet-small" / "card.json"))
+      << "the shipped goal network is missing (make models)";
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(models)) {
+    const fs::path card_path = entry.path() / "card.json";
+    if (!fs::is_regular_file(card_path)) continue;
+    const json card = read_json(card_path);
+    SCOPED_TRACE(entry.path().string());
+    const fs::path model = entry.path() / card["model_file"].get<std::string>();
+    EXPECT_LE(fs::file_size(model), 10u * 1024 * 1024);
+    EXPECT_EQ(card["sha256"], sha256_file(model));
+    ASSERT_EQ(card["kind"], "goal-net");
+    const GoalNet net = GoalNet::load(entry.path());
+    const GoalNetConfig& c = net.config();
+    SemanticMapConfig mc;
+    mc.grid = GridGeometry{c.map_size, c.map_resolution};
+    mc.channels = c.channels;
+    SemanticMap map(mc);
+    MapPose pose;
+    pose.x = 1.0;
+    map.mark_visited(pose);
+    for (const std::string& cls : c.classes) {
+      const Vec2d uv = net.predict(map, net.class_index(cls), 0.0);
+      EXPECT_GE(uv.x(), 0.0);
+      EXPECT_LE(uv.x(), 1.0);
+      EXPECT_GE(uv.y(), 0.0);
+      EXPECT_LE(uv.y(), 1.0);
+    }
+    EXPECT_GT(card["steps"].get<int>(), 0);
+    EXPECT_TRUE(card.contains("validation"));
+    ++checked;
+  }
+  EXPECT_GE(checked, 1);
+}
