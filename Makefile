@@ -45,10 +45,11 @@ test-slurm: build
 	bash .ci/slurm_test.sh $(BEYOND) $(BUILD)/slurm_test
 
 # What `make demo` evaluates: the baselines on all 512 episodes of each ObjectNav set, the
-# map-based pipelines (slower: planning on their own maps) on DEMO_MAP_EPISODES of them, spread
-# evenly over scenes and classes, and the PointNav pipelines on the PointNav sets.
+# map-based pipelines (slower: planning on their own maps; `beyond` runs the shipped goal network,
+# models/goalnet-small) on DEMO_MAP_EPISODES of them, spread evenly over scenes and classes, and
+# the PointNav pipelines on the PointNav sets.
 DEMO_BASELINES    ?= oracle random forward-only
-DEMO_MAPPING      ?= beyond-oracle frontier
+DEMO_MAPPING      ?= beyond-oracle frontier beyond
 DEMO_MAP_EPISODES ?= 128
 DEMO_POINTNAV     ?= exchangeable
 DEMO_SETS         := set0 set1 set2 set3

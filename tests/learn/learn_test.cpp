@@ -197,6 +197,7 @@ TEST(GoalNetTraining, TinyConfigOverfitsAFewEpisodes) {
   GoalNetTrainOptions o = tiny_options("overfit", 300);
   o.max_episodes = 3;
   o.record_every = 1;
+  o.augment = false;  // memorise the samples as recorded
   const GoalNetTrainResult r = train_goal_net(o);
   const auto log = read_log(o.out / "train_log.jsonl");
   ASSERT_GE(log.size(), 10u);
