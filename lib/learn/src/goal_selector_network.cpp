@@ -120,8 +120,9 @@ class NetworkSelector : public GoalSelector {
   }
 
  private:
-  /// The free cell of the planning grid reachable from the agent nearest to `c` (c itself when
-  /// none is).
+  /// The cell nearest to `c` that the agent's map has seen free, that keeps the goal clearance
+  /// and that is reachable from the agent on the planning grid (c itself when none is). Unknown
+  /// cells never qualify: the planning grid counts them free, the world may not.
   Cell snap(StepContext& ctx, const Cell& c) {
     PlanningGrid& grid = ctx.grid();
     grid.finish_agent_field();
@@ -134,6 +135,7 @@ class NetworkSelector : public GoalSelector {
       for (int k = 0; k < clear.cols; ++k) {
         const Cell q{r, k};
         if (clear[q] || !std::isfinite(field[q])) continue;
+        if (ctx.map->occupancy().state(grid.global(q)) != CellState::Free) continue;
         const long d =
             static_cast<long>(r - l.row) * (r - l.row) + static_cast<long>(k - l.col) * (k - l.col);
         if (d < best) {
