@@ -231,14 +231,14 @@ TEST(GoalNetTraining, OneThreadSameSeedGivesIdenticalWeightsThroughDaggerRounds)
 
 TEST(GoalNetTraining, KilledThenResumedEqualsUninterrupted) {
   const LearnFixture& f = fixture();
-  GoalNetTrainOptions ref = tiny_options("resume_ref", 80, 2);
+  GoalNetTrainOptions ref = tiny_options("resume_ref", 160, 2);
   ref.max_episodes = 4;
   train_goal_net(ref);
   const fs::path out = f.dir / "models" / "resume_cut";
   const std::string args = "-q train goal-net --config tiny --episodes " +
                            (f.dir / "episodes" / "set0").string() + " --scenes-dir " +
                            f.dir.string() + " --out " + out.string() +
-                           " --steps 80 --rounds 2 --threads 1 --seed 3 --max-episodes 4 "
+                           " --steps 160 --rounds 2 --threads 1 --seed 3 --max-episodes 4 "
                            "--log-every 10 --val-every 20 --checkpoint-every 10";
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
@@ -268,7 +268,7 @@ TEST(GoalNetTraining, KilledThenResumedEqualsUninterrupted) {
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
-  if (!cut) GTEST_SKIP() << "the run finished before it could be killed";
+  ASSERT_TRUE(cut) << "the run ended before its step-50 checkpoint could be seen";
   EXPECT_FALSE(fs::exists(out / "card.json"));
   const fs::path work = cli_work("beyond_learn_resume");
   const CliResult r = run_beyond(args + " --resume", work);

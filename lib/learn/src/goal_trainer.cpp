@@ -173,8 +173,10 @@ std::pair<double, double> evaluate_goal_net(GoalNet& gn, const std::vector<GoalS
   return {se / (2.0 * n), err / n * c.map_size * c.map_resolution};
 }
 
-GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+/// The config of the options, and every check made before OUT is touched.
+GoalNetConfig checked_config(const GoalNetTrainOptions& o) {
   GoalNetConfig config = GoalNetConfig::preset(o.config);
   if (o.lr) config.lr = *o.lr;
   if (o.batch) config.batch = *o.batch;
@@ -183,6 +185,70 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
   if (o.rounds < 1 || o.rounds > 10) throw UsageError("--rounds must be in [1, 10]");
   if (o.threads < 1) throw UsageError("--threads must be >= 1");
   if (!fs::exists(o.episodes)) throw InputError(o.episodes.string(), "", "no such episode dataset");
+  return config;
+}
+
+/// Round r's samples, appended to `train` (and, for round 0, the validation samples into
+/// `val`): read from OUT/rounds/<r>/ when a previous run wrote them, else rolled now with the
+/// current weights (the oracle drives round 0) and written. Returns the round's record.
+json round_samples(const GoalNetTrainOptions& o, const GoalNetConfig& config, GoalNet& gn, int r,
+                   std::vector<GoalSample>& train, std::vector<GoalSample>& val) {
+  const double beta = r == 0 ? 1.0 : std::pow(0.5, r);
+  const fs::path rdir = o.out / "rounds" / std::to_string(r);
+  const fs::path tfile = rdir / "samples.bin", vfile = rdir / "val.bin";
+  json rinfo{{"round", r}, {"beta", beta}};
+  if (fs::exists(tfile) && fs::exists(vfile)) {
+    auto t = read_samples(tfile);
+    auto v = read_samples(vfile);
+    rinfo["samples"] = t.size();
+    train.insert(train.end(), t.begin(), t.end());
+    if (r == 0) val = std::move(v);
+    if (fs::exists(rdir / "round.json")) rinfo = read_json(rdir / "round.json");
+    return rinfo;
+  }
+  log_info("goal-net round " + std::to_string(r) + ": rolling episodes (beta " +
+           std::to_string(beta) + ")");
+  gn.impl().net->eval();
+  RoundSamples rs = roll_goal_samples(o, config, r == 0 ? nullptr : &gn, beta, rdir / "run",
+                                      derive_seed(o.seed, "round/" + std::to_string(r)));
+  at::set_num_threads(o.threads);
+  write_samples(vfile, rs.val);
+  rinfo["samples"] = rs.train.size();
+  rinfo["val_samples"] = rs.val.size();
+  rinfo["episodes"] = rs.episodes;
+  rinfo["driven_success"] = rs.success;
+  write_json(rdir / "round.json", rinfo);
+  write_samples(tfile, rs.train);
+  train.insert(train.end(), rs.train.begin(), rs.train.end());
+  if (r == 0) val = std::move(rs.val);
+  return rinfo;
+}
+
+json model_card(const GoalNetTrainOptions& o, const GoalNetTrainResult& res, const json& rounds) {
+  return json{{"trained_by", "beyond train goal-net " + o.tool_version},
+              {"data",
+               {{"episodes", o.episodes.string()},
+                {"scenes_dir", o.scenes_dir.string()},
+                {"train_samples", res.train_samples},
+                {"val_samples", res.val_samples},
+                {"record_every", o.record_every},
+                {"max_episodes", o.max_episodes},
+                {"augment", o.augment ? "the 8 symmetries of the square map" : "none"},
+                {"rounds", rounds}}},
+              {"steps", res.steps},
+              {"seed", o.seed},
+              {"threads", o.threads},
+              {"wall_seconds_this_run", res.seconds},
+              {"validation", {{"mse", res.val_loss}, {"mean_goal_error_m", res.val_error_m}}},
+              {"sensor", to_json(o.sensor)},
+              {"body", o.agent.name}};
+}
+
+}  // namespace
+
+GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const GoalNetConfig config = checked_config(o);
   const Checkpoint ck{o.out / "checkpoint"};
   const bool resuming = o.resume && fs::exists(ck.state());
   if (!o.resume && fs::exists(o.out) && !fs::is_empty(o.out))
@@ -214,34 +280,7 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
   progress.add(static_cast<uint64_t>(step));
   for (int r = 0; r < o.rounds; ++r) {
     const int end_r = static_cast<int>(static_cast<int64_t>(o.steps) * (r + 1) / o.rounds);
-    const double beta = r == 0 ? 1.0 : std::pow(0.5, r);
-    const fs::path rdir = o.out / "rounds" / std::to_string(r);
-    const fs::path tfile = rdir / "samples.bin", vfile = rdir / "val.bin";
-    json rinfo{{"round", r}, {"beta", beta}};
-    if (fs::exists(tfile) && fs::exists(vfile)) {
-      auto t = read_samples(tfile);
-      auto v = read_samples(vfile);
-      rinfo["samples"] = t.size();
-      train.insert(train.end(), t.begin(), t.end());
-      if (r == 0) val = std::move(v);
-      if (fs::exists(rdir / "round.json")) rinfo = read_json(rdir / "round.json");
-    } else {
-      log_info("goal-net round " + std::to_string(r) + ": rolling episodes (beta " +
-               std::to_string(beta) + ")");
-      im.net->eval();
-      RoundSamples rs = roll_goal_samples(o, config, r == 0 ? nullptr : &gn, beta, rdir / "run",
-                                          derive_seed(o.seed, "round/" + std::to_string(r)));
-      at::set_num_threads(o.threads);
-      write_samples(vfile, rs.val);
-      rinfo["samples"] = rs.train.size();
-      rinfo["val_samples"] = rs.val.size();
-      rinfo["episodes"] = rs.episodes;
-      rinfo["driven_success"] = rs.success;
-      write_json(rdir / "round.json", rinfo);
-      write_samples(tfile, rs.train);
-      train.insert(train.end(), rs.train.begin(), rs.train.end());
-      if (r == 0) val = std::move(rs.val);
-    }
+    const json rinfo = round_samples(o, config, gn, r, train, val);
     rounds.push_back(rinfo);
     if (train.empty()) throw Error("goal-net round " + std::to_string(r) + ": no samples");
     im.net->train();
@@ -288,24 +327,7 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
   res.val_loss = vl;
   res.val_error_m = ve;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  json card{{"trained_by", "beyond train goal-net " + o.tool_version},
-            {"data",
-             {{"episodes", o.episodes.string()},
-              {"scenes_dir", o.scenes_dir.string()},
-              {"train_samples", res.train_samples},
-              {"val_samples", res.val_samples},
-              {"record_every", o.record_every},
-              {"max_episodes", o.max_episodes},
-              {"augment", o.augment ? "the 8 symmetries of the square map" : "none"},
-              {"rounds", rounds}}},
-            {"steps", res.steps},
-            {"seed", o.seed},
-            {"threads", o.threads},
-            {"wall_seconds_this_run", res.seconds},
-            {"validation", {{"mse", vl}, {"mean_goal_error_m", ve}}},
-            {"sensor", to_json(o.sensor)},
-            {"body", o.agent.name}};
-  gn.save(o.out, card);
+  gn.save(o.out, model_card(o, res, rounds));
   plot_log(log, o.out / "loss");
   return res;
 }
