@@ -140,6 +140,16 @@ void pool_map(const SemanticMap& map, int size, MapInput& out) {
   }
 }
 
+Vec2d map_uv(const GridGeometry& g, double x, double z) {
+  return {std::clamp((x / g.resolution + g.half() + 0.5) / g.size, 0.0, 1.0),
+          std::clamp((z / g.resolution + g.half() + 0.5) / g.size, 0.0, 1.0)};
+}
+
+Cell uv_cell(const Vec2d& uv, int size) {
+  return {std::clamp(static_cast<int>(std::lround(uv.y() * size - 0.5)), 0, size - 1),
+          std::clamp(static_cast<int>(std::lround(uv.x() * size - 0.5)), 0, size - 1)};
+}
+
 SparseMap SparseMap::from_dense(const MapInput& in) {
   SparseMap s;
   s.channels = in.channels;

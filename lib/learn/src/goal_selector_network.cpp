@@ -98,12 +98,7 @@ class NetworkSelector : public GoalSelector {
     out.target = true;
     const int t = ctx.obs->step;
     if (!last_ || t % config_.every == 0) {
-      const Vec2d uv = net_.predict(*map, class_, ctx.pose.yaw);
-      const int n = map->size();
-      Cell c{static_cast<int>(std::lround(uv.y() * n - 0.5)),
-             static_cast<int>(std::lround(uv.x() * n - 0.5))};
-      c.row = std::clamp(c.row, 0, n - 1);
-      c.col = std::clamp(c.col, 0, n - 1);
+      Cell c = uv_cell(net_.predict(*map, class_, ctx.pose.yaw), map->size());
       if (config_.snap) c = snap(ctx, c);
       last_ = c;
     }

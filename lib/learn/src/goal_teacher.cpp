@@ -81,6 +81,7 @@ class GoalTeacher : public Agent {
                        0.0};
     maps_.update(obs.frame, pose, last_);
     const SemanticMap& map = *maps_.semantic();
+    pooled_ = false;  // pooled on first use this step (the record and the learner share it)
     if (obs.step % record_every_ == 0) record(obs, h, map);
     Action a;
     if (learner_ == nullptr || rng_.uniform() < beta_) {
@@ -88,10 +89,7 @@ class GoalTeacher : public Agent {
     } else {
       // The learner's goal as the `beyond` preset predicts it: every kPredictEvery steps.
       if (!held_ || obs.step % kPredictEvery == 0) {
-        const Vec2d uv = learner_->predict(map, class_, pose.yaw);
-        const int n = map.size();
-        held_ = Cell{std::clamp(static_cast<int>(std::lround(uv.y() * n - 0.5)), 0, n - 1),
-                     std::clamp(static_cast<int>(std::lround(uv.x() * n - 0.5)), 0, n - 1)};
+        held_ = uv_cell(learner_->predict(input(map), class_, pose.yaw), map.size());
       }
       const Cell c = *held_;
       const Vec2d pred = map.geometry().center_of(c);
@@ -120,20 +118,24 @@ class GoalTeacher : public Agent {
     const auto target = h.nearest_goal_point();
     if (!target) return;
     const Vec3d local = to_start_frame(h.start(), *target);
-    const GridGeometry& g = map.geometry();
     GoalSample s;
     s.episode = key_;
     s.step = obs.step;
     s.class_index = class_;
     s.yaw = static_cast<float>(obs.gps_compass.yaw / kPi);
-    s.u = static_cast<float>(
-        std::clamp((local.x() / g.resolution + g.half() + 0.5) / g.size, 0.0, 1.0));
-    s.v = static_cast<float>(
-        std::clamp((local.z() / g.resolution + g.half() + 0.5) / g.size, 0.0, 1.0));
-    pool_map(map, config_.input_size, input_);
-    s.map = SparseMap::from_dense(input_);
+    const Vec2d uv = map_uv(map.geometry(), local.x(), local.z());
+    s.u = static_cast<float>(uv.x());
+    s.v = static_cast<float>(uv.y());
+    s.map = SparseMap::from_dense(input(map));
     std::lock_guard<std::mutex> lock(sink_->mutex);
     (key_ % 10 == 0 ? sink_->val : sink_->train).push_back(std::move(s));
+  }
+
+  /// This step's map max-pooled to the network's input.
+  const MapInput& input(const SemanticMap& map) {
+    if (!pooled_) pool_map(map, config_.input_size, input_);
+    pooled_ = true;
+    return input_;
   }
 
   GoalNetConfig config_;
@@ -153,6 +155,7 @@ class GoalTeacher : public Agent {
   int class_ = 0;
   Action last_ = Action::Stop;
   MapInput input_;
+  bool pooled_ = false;
   std::optional<Cell> held_;
   static constexpr int kPredictEvery = 4;  ///< as the `beyond` preset's goal selector "every"
 };

@@ -27,6 +27,7 @@
 /// depend on their number.
 #include <beyond/core/io.hpp>
 #include <beyond/core/math.hpp>
+#include <beyond/mapping/grid.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -74,6 +75,13 @@ struct MapInput {
 /// Max-pools `map` (its written region only: the rest is zero) into `out` by the factor
 /// map.size() / size. Throws UsageError when the sizes do not divide or the channels differ.
 void pool_map(const SemanticMap& map, int size, MapInput& out);
+
+/// The network's coordinates of map point (x, z): (u, v) = (col + 0.5, row + 0.5) / size with
+/// (col, row) the continuous cell coordinates (cell centres at integers), clamped to [0, 1].
+Vec2d map_uv(const GridGeometry& g, double x, double z);
+/// The map cell a prediction (u, v) falls in (the inverse of map_uv up to the cell), clamped into
+/// the map.
+Cell uv_cell(const Vec2d& uv, int size);
 
 /// A pooled map stored sparsely: the non-zero entries, quantised to 1/255 (values in [0, 1]).
 struct SparseMap {
