@@ -3,14 +3,21 @@
 // mapping (projection + semantic and occupancy updates) and planning (goal selection and
 // navigation), from the agents' own steady_clock accounting (modules.hpp). One thread.
 //
-// Usage: bench_pipelines [EPISODES_DIR [SCENES_DIR [MAX_EPISODES]]]
-//   defaults: <source>/episodes/demo/set0, <source>/datasets, 24 (generate them with `make demo`)
+// Then the evaluator's throughput: `beyond eval` (run_eval) of oracle, frontier and beyond-oracle
+// over EVAL_EPISODES episodes of EPISODES_DIR (spread over its scenes, as --max-episodes does)
+// with 1 and 2 threads: agent steps/s of the episode loops, the ratio to oracle's in the same run,
+// and the 1 -> 2 thread scaling (steps/s(2) / steps/s(1)).
+//
+// Usage: bench_pipelines [EPISODES_DIR [SCENES_DIR [MAX_EPISODES [EVAL_EPISODES]]]]
+//   defaults: <source>/episodes/demo/set0, <source>/datasets, 24, 64 (generate them with
+//   `make demo`); EVAL_EPISODES 0 skips the evaluator part, MAX_EPISODES 0 the module part.
 // Set BENCH_VERBOSE=1 to print each episode's outcome and the agent's stop reason, and
 // BENCH_PIPELINES=a,b to choose the pipelines. The learned pipelines' network time is in
 // "planning" (goal selection).
 #include <beyond/agents/modular_agent.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/table.hpp>
+#include <beyond/eval/runner.hpp>
 #include <beyond/nav/agent.hpp>
 #include <beyond/render/ray_scene.hpp>
 #include <beyond/render/sensors.hpp>
@@ -19,6 +26,7 @@
 #include <beyond/task/habitat_io.hpp>
 #include <beyond/task/objectnav_task.hpp>
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +42,50 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/// The evaluator part: steps/s of run_eval for each pipeline at 1 and 2 threads.
+void eval_throughput(const fs::path& episodes, const fs::path& scenes_dir, int max_episodes) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("beyond_bench_pipelines_" + std::to_string(::getpid()));
+  TextTable t;
+  t.header = {"pipeline",
+              "episodes",
+              "steps",
+              "steps/s 1 thread",
+              "steps/s 2 threads",
+              "x oracle (2 threads)",
+              "scaling 1->2",
+              "success"};
+  t.align = "lrrrrrrr";
+  double oracle_rate = 0;
+  for (const std::string name : {"oracle", "frontier", "beyond-oracle"}) {
+    double rate[2] = {0, 0};
+    EvalSummary last;
+    for (int threads : {1, 2}) {
+      EvalOptions o;
+      o.episodes = episodes;
+      o.scenes_dir = scenes_dir;
+      o.out_dir = dir / (name + "_" + std::to_string(threads));
+      o.pipeline = resolve_pipeline(name);
+      o.cache_dir = dir / "cache";
+      o.threads = threads;
+      o.max_episodes = max_episodes;
+      o.progress = false;
+      last = run_eval(o);
+      rate[threads - 1] = last.episode_seconds > 0 ? last.steps / last.episode_seconds : 0.0;
+    }
+    if (name == "oracle") oracle_rate = rate[1];
+    t.add_row({name, std::to_string(last.ran), std::to_string(last.steps), fmt(rate[0], 0),
+               fmt(rate[1], 0), fmt(oracle_rate > 0 ? rate[1] / oracle_rate : 0.0, 2),
+               fmt(rate[0] > 0 ? rate[1] / rate[0] : 0.0, 2),
+               fmt(last.rows.empty() ? 0.0 : last.rows.back().success, 3)});
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  std::cout << "\nbeyond eval (run_eval) on " << episodes.string()
+            << ", sensors fast (128x128), episode loops only\n"
+            << t.markdown();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -42,11 +94,16 @@ int main(int argc, char** argv) {
   const fs::path scenes_dir =
       argc > 2 ? fs::path(argv[2]) : fs::path(BEYOND_SOURCE_DIR) / "datasets";
   const int max_episodes = argc > 3 ? std::atoi(argv[3]) : 24;
+  const int eval_episodes = argc > 4 ? std::atoi(argv[4]) : 64;
   const bool verbose = std::getenv("BENCH_VERBOSE") != nullptr;
   std::error_code ec;
   if (!fs::exists(episodes, ec)) {
     std::cout << "bench_pipelines: " << episodes.string()
               << " not found (run `make demo` first); skipped\n";
+    return 0;
+  }
+  if (max_episodes <= 0) {  // the evaluator part only
+    if (eval_episodes > 0) eval_throughput(episodes, scenes_dir, eval_episodes);
     return 0;
   }
   const EpisodeDataset dataset = read_dataset(episodes);
@@ -157,5 +214,6 @@ int main(int argc, char** argv) {
   std::cout << "scene " << scene_id << ", sensor fast (" << sensor.width << "x" << sensor.height
             << "), map 512x512 at 0.1 m, one thread\n"
             << t.markdown();
+  if (eval_episodes > 0) eval_throughput(episodes, scenes_dir, eval_episodes);
   return 0;
 }

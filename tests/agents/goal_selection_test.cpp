@@ -72,7 +72,7 @@ TEST(GoalSelection, ApproachCellIsTheNearestByFastMarching) {
   EXPECT_FALSE(open.choice.stop);
   EXPECT_EQ(*open.choice.point, (Cell{32, 46 - rad}));  // on the straight line, rad cells short
   // Every approach cell lies within the approach distance of the target, and every such cell
-  // is one (the floor is free and reachable).
+  // is one (the floor is free).
   int disc = 0;
   for (int dr = -rad; dr <= rad; ++dr)
     for (int dc = -rad; dc <= rad; ++dc) disc += dr * dr + dc * dc <= rad * rad;
@@ -167,4 +167,70 @@ TEST(GoalSelection, StopRuleWithinTheStopDistanceOfATarget) {
   c.stop_distance.reset();
   map.targets = {{32, 33}};
   EXPECT_FALSE(select(map, c).choice.stop);
+}
+
+TEST(GoalSelection, KeptApproachIsTheFreshChoiceWhileTheAgentFollowsItsPath) {
+  HandMap map;
+  map.fill(10, 54, 10, 54, CellState::Free);
+  map.fill(24, 40, 38, 38, CellState::Obstacle);  // a wall between the agent and the target
+  map.targets = {{32, 48}};
+  NearestTargetConfig keep;  // keep_plan = true (the default)
+  NearestTargetConfig fresh;
+  fresh.keep_plan = false;
+  NearestTargetSelector selector(keep);
+  PlanningGrid grid;
+  const GridGeometry& g = map.occupancy().geometry();
+  Cell at = g.cell_of(0.0, 0.0);
+  auto step = [&](const Cell& agent) {
+    StepContext ctx;
+    const Vec2d xz = g.center_of(agent);
+    ctx.pose = MapPose{xz.x(), 0.0, xz.y(), 0.0, 0.0};
+    ctx.map = &map;
+    ctx.grid_ = &grid;
+    ctx.inflation_ = 0.18;
+    ctx.clearance_ = selector.clearance();
+    GoalChoice c = selector.select(ctx);
+    // What the planner does with it: the path from the agent (kept or fresh).
+    std::optional<std::vector<Cell>> path;
+    if (c.point) path = grid.path_from_agent(grid.local(*c.point));
+    return std::make_pair(c, path);
+  };
+  int kept_steps = 0;
+  for (int k = 0; k < 4; ++k) {
+    const auto [choice, path] = step(at);
+    ASSERT_TRUE(choice.point);
+    ASSERT_TRUE(path);
+    ASSERT_GE(path->size(), 2u);
+    EXPECT_EQ(path->front(), grid.local(at));
+    EXPECT_EQ(path->back(), grid.local(*choice.point));
+    const Vec2d xz = g.center_of(at);
+    const Selection f = select(map, fresh, xz.x(), xz.y());
+    ASSERT_TRUE(f.choice.point);
+    EXPECT_EQ(*choice.point, *f.choice.point) << "step " << k;
+    // A kept step settles nothing: the agent's field does not reach the goal.
+    if (k > 0 && !std::isfinite(grid.from_agent()[grid.local(*choice.point)])) ++kept_steps;
+    at = grid.global((*path)[std::min<size_t>(2, path->size() - 1)]);  // two cells along it
+  }
+  EXPECT_EQ(kept_steps, 3);
+
+  // An obstacle across the rest of the path: it is dropped, and the new one goes around.
+  const auto [before, old_path] = step(at);
+  ASSERT_TRUE(old_path);
+  ASSERT_GE(old_path->size(), 5u);
+  const Cell ahead = grid.global((*old_path)[old_path->size() / 2]);
+  map.fill(ahead.row - 1, ahead.row + 1, ahead.col - 1, ahead.col + 1, CellState::Obstacle);
+  const auto [after, new_path] = step(at);
+  ASSERT_TRUE(after.point);
+  ASSERT_TRUE(new_path);
+  EXPECT_TRUE(std::isfinite(grid.from_agent()[grid.local(*after.point)]));  // planned afresh
+  for (const Cell& c : *new_path) EXPECT_EQ(grid.inflated()[c], 0);
+  const Vec2d xz = g.center_of(at);
+  EXPECT_EQ(*after.point, *select(map, fresh, xz.x(), xz.y()).choice.point);
+
+  // A target cell seen next to the agent: nearer than the kept goal, so it wins at once.
+  map.targets.push_back({at.row + 8, at.col});
+  const auto [near_choice, near_path] = step(at);
+  ASSERT_TRUE(near_choice.point);
+  EXPECT_LE(cells_apart(*near_choice.point, {at.row + 8, at.col}), 6.0);
+  EXPECT_EQ(*near_choice.point, *select(map, fresh, xz.x(), xz.y()).choice.point);
 }

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 
 namespace beyond {
@@ -104,6 +106,30 @@ TEST(Inflate, DiscShape) {
   EXPECT_EQ(out(5, 6), 0);  // sqrt 5 > 2
   inflate(g, 0.0, out);
   EXPECT_EQ(count(out), 1);
+}
+
+TEST(Inflate, EqualsTheDiscDefinitionOnRandomGrids) {
+  // The definition: a cell is blocked when a blocked cell's centre lies within the radius.
+  std::mt19937 rng(7);
+  for (const double radius : {0.5, 1.0, 1.8, 2.0, 3.5, 5.2, 9.0}) {
+    for (const auto& [rows, cols] : {std::pair{1, 1}, {3, 17}, {40, 33}, {64, 5}}) {
+      Grid<uint8_t> g(rows, cols, 0), out;
+      for (auto& v : g.data) v = rng() % 9 == 0;
+      inflate(g, radius, out);
+      ASSERT_EQ(out.rows, rows);
+      ASSERT_EQ(out.cols, cols);
+      for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+          uint8_t want = 0;
+          for (int rr = 0; rr < rows && !want; ++rr)
+            for (int cc = 0; cc < cols && !want; ++cc)
+              if (g(rr, cc) && (rr - r) * (rr - r) + (cc - c) * (cc - c) <= radius * radius + 1e-9)
+                want = 1;
+          ASSERT_EQ(out(r, c), want) << "radius " << radius << " grid " << rows << "x" << cols
+                                     << " cell " << r << "," << c;
+        }
+    }
+  }
 }
 
 TEST(Inflate, BlocksATooNarrowGap) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <random>
 #include <set>
 #include <thread>
 
@@ -808,4 +809,27 @@ TEST(NavMesh, ExportObjWritesTheWalkableSurface) {
   EXPECT_EQ(v, m.positions.size());
   EXPECT_EQ(f, m.triangles.size());
   fs::remove_all(dir);
+}
+
+TEST(NavQuery, RepeatedQueriesAndLengthOnlyPathsGiveTheSameAnswers) {
+  // A follower asks one query again and again about the same points (the snap cache), and asks
+  // only for lengths: every answer equals a fresh query's with the points.
+  const NavMesh nav = NavMesh::build(door_scene(), kDefaults);
+  const NavQuery q = nav.make_query();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> x(-0.5f, 10.5f), z(-0.5f, 5.5f);
+  std::vector<Vec3f> pts;
+  for (int i = 0; i < 12; ++i) pts.emplace_back(x(rng), 0.f, z(rng));
+  for (int round = 0; round < 3; ++round)
+    for (size_t i = 0; i < pts.size(); ++i)
+      for (size_t j = 0; j < pts.size(); j += 3) {
+        const NavQuery fresh = nav.make_query();
+        const PathResult want = fresh.path(pts[i], pts[j]);
+        const PathResult got = q.path(pts[i], pts[j], /*with_points=*/round == 1);
+        ASSERT_EQ(got.status, want.status);
+        EXPECT_EQ(got.length, want.length);
+        EXPECT_EQ(got.points.empty(), round != 1 || want.points.empty());
+        EXPECT_EQ(q.snap(pts[i]).has_value(), fresh.snap(pts[i]).has_value());
+        EXPECT_EQ(q.is_navigable(pts[j]), fresh.is_navigable(pts[j]));
+      }
 }

@@ -47,7 +47,7 @@ double PrivilegedHandle::success_distance() const {
 
 std::optional<double> PrivilegedHandle::path_distance(const Vec3f& from, const Vec3f& to) const {
   ++usage_.path_distance;
-  const PathResult r = task_->simulator().query().path(from, to);
+  const PathResult r = task_->simulator().query().path(from, to, /*with_points=*/false);
   if (r.status != PathResult::Status::kOk) return std::nullopt;
   return r.length;
 }

@@ -3,6 +3,7 @@
 #include <beyond/agents/modules.hpp>
 #include <beyond/agents/registry.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,9 +24,31 @@ const ParamTable<NearestTargetConfig>& nearest_target_table() {
           .optional_number("stop_distance", &C::stop_distance, 0, 2, "m",
                            "STOP within this map distance of a target cell (null: never; the "
                            "navigation decides)",
-                           /*lo_open=*/true);
+                           /*lo_open=*/true)
+          .boolean("keep_plan", &C::keep_plan,
+                   "keep the approach cell and its path while valid (false: replan every step)");
   return t;
 }
+
+namespace {
+
+bool cell_less(const Cell& a, const Cell& b) {
+  return a.row != b.row ? a.row < b.row : a.col < b.col;
+}
+
+/// True when a cell of `now` that is not in `before` (both sorted by cell_less) lies less than
+/// `length` + `slack` cells from `me` in a straight line: a lower bound of its distance on the
+/// agent's field, so only such a cell could be nearer than a kept path of that length.
+bool nearer_new_cell(const Cell& me, const std::vector<Cell>& now, const std::vector<Cell>& before,
+                     double length, int slack) {
+  for (const Cell& c : now) {
+    if (std::binary_search(before.begin(), before.end(), c, cell_less)) continue;
+    if (std::hypot(c.row - me.row, c.col - me.col) - slack < length) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 bool NearestTargetSelector::stop_rule(StepContext& ctx) const {
   const auto& targets = ctx.map->target_cells();
@@ -44,12 +67,13 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
   if (targets.empty()) return false;
   PlanningGrid& grid = ctx.grid();
   const GridGeometry& g = ctx.map->occupancy().geometry();
-  // Approach cells: free, reachable cells within approach_distance of a target cell.
+  // Approach cells: cells off the clearance within approach_distance of a target cell; the
+  // point is the one nearest on the agent's field (unreachable ones never are).
   const int rad = static_cast<int>(std::floor(config_.approach_distance / g.resolution));
-  // The agent's field as far as the farthest candidate (all of it when one is unreachable):
-  // every value read below is then exact.
+  // The agent's field as far as the nearest candidate and its ties (all of it when none is
+  // reachable): the candidates settled then read exact values, the others kUnreachable and
+  // cannot be nearer.
   wanted_.assign(grid.inflated().rows, grid.inflated().cols, 0);
-  size_t candidates = 0;
   for (const Cell& t : targets) {
     const Cell tl = grid.local(t);
     for (int dr = -rad; dr <= rad; ++dr)
@@ -58,10 +82,13 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
         if (dr * dr + dc * dc > rad * rad || !wanted_.inside(q) || wanted_[q] || grid.clear()[q])
           continue;
         wanted_[q] = 1;
-        ++candidates;
       }
   }
-  grid.settle_agent_field_all(wanted_, candidates);
+  sorted_ = targets;
+  std::sort(sorted_.begin(), sorted_.end(), cell_less);
+  const bool keep = config_.keep_plan && keep_approach(ctx, sorted_, rad);
+  seen_targets_.swap(sorted_);
+  if (!keep) grid.settle_agent_field_until(wanted_);
   mark_.assign(grid.inflated().rows, grid.inflated().cols, 0);
   for (const Cell& t : targets) {
     const Cell tl = grid.local(t);
@@ -69,10 +96,15 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
       for (int dc = -rad; dc <= rad; ++dc) {
         const Cell q{tl.row + dr, tl.col + dc};
         if (dr * dr + dc * dc > rad * rad || !mark_.inside(q) || mark_[q]) continue;
-        if (grid.clear()[q] || !std::isfinite(grid.from_agent()[q])) continue;
+        if (grid.clear()[q]) continue;
         mark_[q] = 1;
         out.cells.push_back(grid.global(q));
       }
+  }
+  if (keep) {
+    out.point = grid.kept_goal();
+    out.target = true;
+    return true;
   }
   float best = kUnreachable;
   for (const Cell& c : out.cells) {
@@ -84,10 +116,26 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
   }
   if (out.point) {
     out.target = true;
+    // Kept for the next steps (and the planner's path this step): a descent, the field is there.
+    if (config_.keep_plan) grid.path_from_agent(grid.local(*out.point));
     return true;
   }
   out.cells.clear();
   return false;
+}
+
+bool NearestTargetSelector::keep_approach(StepContext& ctx, const std::vector<Cell>& sorted_targets,
+                                          int rad) {
+  PlanningGrid& grid = ctx.grid();
+  const auto goal = grid.kept_goal();
+  if (!goal) return false;
+  const Cell gl = grid.local(*goal);
+  if (!wanted_.inside(gl) || !wanted_[gl]) return false;  // not an approach cell (any more)
+  // A target cell seen since could give a nearer approach cell: not when it lies farther (in a
+  // straight line, a lower bound of the distance on the field) than the kept path is long.
+  const GridGeometry& g = ctx.map->occupancy().geometry();
+  const Cell me = g.cell_of(ctx.pose.x, ctx.pose.z);
+  return !nearer_new_cell(me, sorted_targets, seen_targets_, grid.kept_length(), rad);
 }
 
 void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
@@ -111,11 +159,31 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
     grid.finish_agent_field();
   } else {
     wanted_.assign(grid.inflated().rows, grid.inflated().cols, 0);
+    sorted_.clear();
     for (const auto& cl : clusters)
       for (const Cell& c : cl.cells) {
         const Cell l = grid.local(c);
-        if (eligible_cell(c, l)) wanted_[l] = 1;
+        if (!eligible_cell(c, l)) continue;
+        wanted_[l] = 1;
+        sorted_.push_back(c);
       }
+    std::sort(sorted_.begin(), sorted_.end(), cell_less);
+    // The kept goal while it is still an eligible frontier cell on a valid path, and no cell
+    // that became eligible since can be nearer (as for the approach cells).
+    const auto kept = config_.keep_plan ? grid.kept_goal() : std::nullopt;
+    const bool keep = kept && wanted_[grid.local(*kept)] &&
+                      !nearer_new_cell(me, sorted_, eligible_, grid.kept_length(), 0);
+    eligible_.swap(sorted_);
+    if (keep) {
+      for (const auto& cl : clusters)
+        if (std::binary_search(cl.cells.begin(), cl.cells.end(), *kept, cell_less)) {
+          for (const Cell& c : cl.cells)
+            if (eligible_cell(c, grid.local(c))) out.cells.push_back(c);
+          break;
+        }
+      out.point = kept;
+      return;
+    }
     grid.settle_agent_field_until(wanted_);
   }
   float best = kUnreachable;
@@ -142,11 +210,14 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
       out.cells = std::move(eligible);
     }
   }
+  // Kept for the next steps (and the planner's path this step).
+  if (!largest && config_.keep_plan && out.point) grid.path_from_agent(grid.local(*out.point));
 }
 
 GoalChoice NearestTargetSelector::select(StepContext& ctx) {
   GoalChoice out;
-  ctx.grid();  // both the rule's caller and the choices plan on this step's grid
+  PlanningGrid& grid = ctx.grid();  // both the rule's caller and the choices plan on this grid
+  if (!config_.keep_plan) grid.forget_path();
   if (stop_rule(ctx)) {
     out.stop = StopReason::kTargetReached;
     return out;

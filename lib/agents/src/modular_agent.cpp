@@ -122,6 +122,7 @@ void ModularAgent::reset(const EpisodeInfo& info, uint64_t seed) {
   parts_.navigation->reset(info_);
   parts_.recovery->reset(info_);
   goals_.reset();
+  grid_.forget_path();
   pose_ = MapPose{};
   last_action_ = Action::Stop;
   turns_done_ = 0;

@@ -39,7 +39,14 @@ class MapPlanner : public Navigator {
           astar_.plan(grid.inflated(), ml, grid.local(g.cell_of(goals.goal->x(), goals.goal->y())));
     } else if (config_.planner == "astar") {
       path = astar_.plan(grid.inflated(), ml, grid.local(*choice.point));
+    } else if (const Cell pl = grid.local(*choice.point);
+               grid.inflated().inside(pl) && grid.inflated()[pl] == 0) {
+      // The goal selectors' point is the goal set's cell nearest on the agent's field: descend
+      // that field from it (settled as far as the point, usually already by the selector).
+      path = grid.path_from_agent(pl);
     } else {
+      // A blocked point (a network's or a point goal's): a field from the goal set, whose front
+      // leaves blocked goal cells into free ones.
       local_goals_.clear();
       for (const Cell& c : choice.cells) local_goals_.push_back(grid.local(c));
       // The field only as far as the agent's cell: cells are settled in (value, index) order, so

@@ -33,11 +33,14 @@ void PlanningGrid::crop(const OccupancyMap& occupancy, const SemanticMap* semant
   const auto& cells = occupancy.cells();
   constexpr auto kObstacle = static_cast<uint8_t>(CellState::Obstacle);
   constexpr auto kUnknown = static_cast<uint8_t>(CellState::Unknown);
-  for (int r = 0; r < blocked_.rows; ++r)
-    for (int c = 0; c < blocked_.cols; ++c) {
-      const uint8_t s = cells[g.index({r + row0_, c + col0_})];
-      blocked_(r, c) = s == kObstacle || (!unknown_free && s == kUnknown);
-    }
+  for (int r = 0; r < blocked_.rows; ++r) {
+    const uint8_t* src = cells.data() + g.index({r + row0_, col0_});
+    uint8_t* dst = &blocked_(r, 0);
+    if (unknown_free)
+      for (int c = 0; c < blocked_.cols; ++c) dst[c] = src[c] == kObstacle;
+    else
+      for (int c = 0; c < blocked_.cols; ++c) dst[c] = src[c] == kObstacle || src[c] == kUnknown;
+  }
 }
 
 void PlanningGrid::inflate(double radius_cells) {
@@ -69,6 +72,8 @@ void PlanningGrid::prepare_around_agent(const OccupancyMap& occupancy, const Sem
   clearance(clearance_m / res, inflation_m / res);
   // Let the agent leave an inflated zone it stands in: near it, only real obstacles block.
   const Cell me = local(agent);
+  agent_ = agent;
+  kept_state_ = 0;
   free_disc(me, static_cast<int>(std::ceil(inflation_m / res)));
   if (inflated_.inside(me)) inflated_[me] = 0;
   agent_front_.start(inflated_, {me}, from_agent_);
@@ -87,16 +92,66 @@ bool PlanningGrid::settle_agent_field_until(const Grid<uint8_t>& wanted) {
   return false;
 }
 
-}  // namespace beyond
+std::optional<std::vector<Cell>> PlanningGrid::path_from_agent(const Cell& local_goal) {
+  if (!inflated_.inside(local_goal) || inflated_[local_goal] != 0) return std::nullopt;
+  if (const auto g = kept_goal(); g && *g == global(local_goal)) {
+    const Cell me = local(agent_);
+    std::vector<Cell> path{me};
+    for (size_t i = kept_at_; i < kept_.size(); ++i)
+      if (const Cell c = local(kept_[i]); !(c == me)) path.push_back(c);
+    return path;
+  }
+  const size_t goal = inflated_.index(local_goal);
+  while (!std::isfinite(from_agent_.data[goal]))
+    if (agent_front_.settle_next() < 0) return std::nullopt;
+  auto path = descend(from_agent_, inflated_, local_goal);
+  if (!path) return path;
+  std::reverse(path->begin(), path->end());
+  kept_.clear();
+  for (const Cell& c : *path) kept_.push_back(global(c));
+  kept_at_ = 0;
+  kept_state_ = 1;
+  kept_length_ = from_agent_.data[goal];
+  return path;
+}
 
-namespace beyond {
+std::optional<Cell> PlanningGrid::kept_goal() {
+  if (kept_state_ == 0) kept_state_ = check_kept() ? 1 : 2;
+  if (kept_state_ != 1) return std::nullopt;
+  return kept_.back();
+}
 
-void PlanningGrid::settle_agent_field_all(const Grid<uint8_t>& wanted, size_t count) {
-  size_t settled = 0;
-  for (size_t i = 0; i < wanted.data.size(); ++i)
-    settled += wanted.data[i] && std::isfinite(from_agent_.data[i]);
-  for (int64_t cur; settled < count && (cur = agent_front_.settle_next()) >= 0;)
-    settled += wanted.data[static_cast<size_t>(cur)];
+void PlanningGrid::forget_path() {
+  kept_.clear();
+  kept_state_ = 2;
+}
+
+bool PlanningGrid::check_kept() {
+  if (kept_.size() < 2) return false;
+  const Cell me = local(agent_);
+  // The farthest of the next cells near the agent and in its line of sight.
+  constexpr size_t kWindow = 40;
+  constexpr double kNear = 2.0;
+  std::optional<size_t> join;
+  for (size_t i = 0; i < kWindow && i < kept_.size(); ++i) {
+    const Cell c = local(kept_[i]);
+    if (std::hypot(c.row - me.row, c.col - me.col) <= kNear && inflated_.inside(c) &&
+        line_of_sight(inflated_, me, c))
+      join = i;
+  }
+  if (!join) return false;
+  double length = std::hypot(local(kept_[*join]).row - me.row, local(kept_[*join]).col - me.col);
+  for (size_t i = *join; i < kept_.size(); ++i) {
+    const Cell c = local(kept_[i]);
+    if (!inflated_.inside(c) || inflated_[c] != 0) return false;
+    if (i > *join)
+      length += std::hypot(c.row - local(kept_[i - 1]).row, c.col - local(kept_[i - 1]).col);
+  }
+  // The agent advanced along the path: drop what lies behind it.
+  kept_.erase(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(*join));
+  kept_at_ = 0;
+  kept_length_ = length;
+  return true;
 }
 
 }  // namespace beyond

@@ -77,13 +77,43 @@ struct RunProgress {
   }
 };
 
+/// Agents kept from scene to scene: a scene's worker takes one (or makes one) and gives it back
+/// after the scene, so an agent's buffers (a modular agent's maps: tens of MB) are allocated
+/// once per thread, not once per scene and thread. Every episode starts with the agent's reset().
+class AgentPool {
+ public:
+  explicit AgentPool(const EvalOptions& o) : options_(o) {}
+  std::unique_ptr<Agent> take() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty()) {
+        std::unique_ptr<Agent> a = std::move(free_.back());
+        free_.pop_back();
+        return a;
+      }
+    }
+    return make_eval_agent(options_);
+  }
+  void give(std::unique_ptr<Agent> a) {
+    if (!a) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(a));
+  }
+
+ private:
+  const EvalOptions& options_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Agent>> free_;
+};
+
 /// Runs the job's episodes that are not in `store` yet, one per task on `arena`'s threads, each
-/// worker with its own task and agent; appends each record to `store`.
+/// worker with its own task and an agent of `agents`; appends each record to `store`.
 void run_scene(SceneJob& job, const EpisodeDataset& dataset, const EvalContext& ctx,
-               tbb::task_arena& arena, ResultStore& store, RunProgress& progress) {
+               tbb::task_arena& arena, ResultStore& store, RunProgress& progress,
+               AgentPool& agents) {
   const std::unique_ptr<EvalScene> scene = load_eval_scene(job, dataset, ctx);
   tbb::enumerable_thread_specific<EvalWorker> workers(
-      [&] { return make_worker(*scene, ctx, make_eval_agent(ctx.options)); });
+      [&] { return make_worker(*scene, ctx, agents.take()); });
   const auto t0 = std::chrono::steady_clock::now();
   arena.execute([&] {
     // Grain 1 with the simple partitioner: one episode per task, so both workers stay busy on
@@ -100,6 +130,7 @@ void run_scene(SceneJob& job, const EpisodeDataset& dataset, const EvalContext& 
         tbb::simple_partitioner());
   });
   progress.episode_seconds += seconds_since(t0);
+  for (EvalWorker& w : workers) agents.give(std::move(w.agent));
 }
 
 /// Removes the episodes `store` already has from the jobs; returns how many.
@@ -184,7 +215,10 @@ EvalSummary run_eval(const EvalOptions& o) {
   o.sensor.validate("--sensor");
   // The pipeline first: an agent that needs privileged information must be granted it (an
   // external agent is started and says hello here, and may name the run).
-  const std::string agent_name = run_agent_name(*make_eval_agent(o));
+  AgentPool agents(o);
+  std::unique_ptr<Agent> first = make_eval_agent(o);
+  const std::string agent_name = run_agent_name(*first);
+  agents.give(std::move(first));
   const EpisodeDataset dataset = read_dataset(o.episodes);
   const std::vector<const Episode*> selected =
       select_episodes(dataset, o.classes, o.shard, o.max_episodes);
@@ -199,7 +233,7 @@ EvalSummary run_eval(const EvalOptions& o) {
   RunProgress progress(o, todo);
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   for (auto& job : jobs)
-    if (!job.episodes.empty()) run_scene(job, dataset, ctx, arena, *store, progress);
+    if (!job.episodes.empty()) run_scene(job, dataset, ctx, arena, *store, progress, agents);
   if (o.progress) progress.bar.finish(progress.line());
   store->finish();
 

@@ -186,23 +186,55 @@ void OccupancyMap::update(const PointCloud& cloud) {
                                   : static_cast<float>(bins / (2.0 * M_PI * 1.0001));
   auto bin_of = [&](float fwd, float lat) {
     const float u = use_tan ? lat / fwd + umax : std::atan2(lat, fwd) + static_cast<float>(M_PI);
-    int b = static_cast<int>(u * bin_scale);
-    return std::min(std::max(b, 0), bins - 1);
+    // Clamped before the conversion (NaN -> 0: a point with no direction): the same bin as
+    // truncating and then clamping, without an out-of-range float-to-int conversion.
+    float x = u * bin_scale;
+    x = x >= 0.f ? x : 0.f;
+    x = x < static_cast<float>(bins - 1) ? x : static_cast<float>(bins - 1);
+    return static_cast<int>(x);
   };
 
-  for_points([&](const MapPoint& p) {
-    if (p.flags & kPointClippedNear) return true;
+  // Two passes over the points: a branch-free one (vectorisable: the bin's division included)
+  // giving each point its bin, squared horizontal distance and kind, then the scatter into the
+  // bins and the hit counts. Same arithmetic as one pass, so the same map.
+  const size_t npts = all ? cloud.points.size()
+                          : static_cast<size_t>((hgt + stride - 1) / stride) *
+                                static_cast<size_t>((w + stride - 1) / stride);
+  pt_bin_.resize(npts);
+  pt_d2_.resize(npts);
+  pt_kind_.resize(npts);
+  size_t k = 0;
+  auto classify = [&](const MapPoint& p, size_t i) {
     const float vx = p.x - camx, vz = p.z - camz;
     const float fwd = vx * fx + vz * fz, lat = vx * rx + vz * rz;
-    const float hd2 = vx * vx + vz * vz;  // squared horizontal distance (sqrt per bin only)
-    const size_t b = static_cast<size_t>(bin_of(fwd, lat));
-    if (p.flags & kPointClippedFar) {
-      bin_seen_[b] = std::max(bin_seen_[b], hd2);
-      return true;
-    }
+    pt_d2_[i] = vx * vx + vz * vz;  // squared horizontal distance (sqrt per bin only)
+    pt_bin_[i] = bin_of(fwd, lat);
     const float h = p.y - floor_y;
     const bool obstacle = (h > h_floor && h <= h_top) || h < h_drop;
-    if (!obstacle) {
+    // 0 = skipped (clipped near), 1 = free up to it (clipped far, or not an obstacle),
+    // 2 = an obstacle point.
+    pt_kind_[i] = (p.flags & kPointClippedNear)  ? 0
+                  : (p.flags & kPointClippedFar) ? 1
+                  : obstacle                     ? 2
+                                                 : 1;
+  };
+  if (all) {
+    const MapPoint* pts = cloud.points.data();
+    for (size_t i = 0; i < npts; ++i) classify(pts[i], i);
+  } else {
+    for_points([&](const MapPoint& p) {
+      classify(p, k++);
+      return true;
+    });
+  }
+  k = 0;
+  auto scatter = [&](const MapPoint& p) {
+    const size_t i = k++;
+    const uint8_t kind = pt_kind_[i];
+    if (kind == 0) return true;
+    const size_t b = static_cast<size_t>(pt_bin_[i]);
+    const float hd2 = pt_d2_[i];
+    if (kind == 1) {
       bin_seen_[b] = std::max(bin_seen_[b], hd2);
       return true;
     }
@@ -215,7 +247,8 @@ void OccupancyMap::update(const PointCloud& cloud) {
     if (hits_[idx] == 0) hit_list_.push_back(static_cast<uint32_t>(idx));
     if (hits_[idx] < 65535) ++hits_[idx];
     return true;
-  });
+  };
+  for_points(scatter);
 
   // Free distance per bin (metres; -1 = no point in the bin), reusing bin_seen_.
   const float step = 0.5f * static_cast<float>(g.resolution);
@@ -367,15 +400,33 @@ std::vector<FrontierCluster> OccupancyMap::frontier_clusters(int min_size) const
   std::vector<FrontierCluster> result;
   if (row_min_ > row_max_) return result;
   const int h = row_max_ - row_min_ + 1, w = col_max_ - col_min_ + 1;
-  // 0 = not frontier, 1 = frontier unvisited, 2 = visited.
-  std::vector<uint8_t> mark(static_cast<size_t>(h) * static_cast<size_t>(w), 0);
+  // 0 = not frontier, 1 = frontier unvisited, 2 = visited (is_frontier, row by row).
+  std::vector<uint8_t>& mark = frontier_mark_;
+  mark.assign(static_cast<size_t>(h) * static_cast<size_t>(w), 0);
   auto at = [&](int r, int c) -> uint8_t& {
     return mark[static_cast<size_t>(r - row_min_) * static_cast<size_t>(w) +
                 static_cast<size_t>(c - col_min_)];
   };
-  for (int r = row_min_; r <= row_max_; ++r)
-    for (int c = col_min_; c <= col_max_; ++c)
-      if (is_frontier({r, c})) at(r, c) = 1;
+  const int n = geometry().size;
+  const bool eight = config_.frontier_8_connected;
+  for (int r = row_min_; r <= row_max_; ++r) {
+    const uint8_t* row = cells_.data() + static_cast<size_t>(r) * static_cast<size_t>(n);
+    const uint8_t* up = r > 0 ? row - n : nullptr;
+    const uint8_t* down = r + 1 < n ? row + n : nullptr;
+    auto unknown_in = [&](const uint8_t* line, int c) {
+      if (line == nullptr) return false;
+      if (line[c] == kUnknown) return true;
+      return eight &&
+             ((c > 0 && line[c - 1] == kUnknown) || (c + 1 < n && line[c + 1] == kUnknown));
+    };
+    uint8_t* m = &at(r, col_min_);
+    for (int c = col_min_; c <= col_max_; ++c, ++m) {
+      if (row[c] != kFree) continue;
+      if ((c > 0 && row[c - 1] == kUnknown) || (c + 1 < n && row[c + 1] == kUnknown) ||
+          unknown_in(up, c) || unknown_in(down, c))
+        *m = 1;
+    }
+  }
   std::vector<Cell> stack;
   for (int r = row_min_; r <= row_max_; ++r)
     for (int c = col_min_; c <= col_max_; ++c) {

@@ -27,33 +27,54 @@ void Inflater::run(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8
     return;
   }
   const int rad = static_cast<int>(std::floor(radius_cells + 1e-9));
-  std::vector<int>& span = span_;
-  span.assign(static_cast<size_t>(rad) + 1, 0);
+  // The disc as row spans: row offset dy covers columns [-span[|dy|], span[|dy|]].
+  span_.assign(static_cast<size_t>(rad) + 1, 0);
   for (int dy = 0; dy <= rad; ++dy)
-    span[static_cast<size_t>(dy)] = static_cast<int>(
+    span_[static_cast<size_t>(dy)] = static_cast<int>(
         std::floor(std::sqrt(std::max(0.0, radius_cells * radius_cells - dy * dy)) + 1e-9));
-  // prefix[r][c] = blocked cells in row r, columns [0, c).
-  const size_t pw = static_cast<size_t>(cols) + 1;
-  std::vector<int32_t>& prefix = prefix_;
-  prefix.assign(static_cast<size_t>(rows) * pw, 0);
+  // Each distinct span w gets one horizontal dilation of the whole grid (row r, column c: some
+  // blocked cell in columns [c - w, c + w] of row r), from per-row prefix counts; the disc is then
+  // the OR over dy of row r + dy of the dilation of span[|dy|]. Spans fall with |dy|, so the
+  // distinct ones are the runs of equal values.
+  const size_t n = blocked.data.size(), pw = static_cast<size_t>(cols) + 1;
+  prefix_.resize(pw);
+  level_.assign(static_cast<size_t>(rad) + 1, 0);
+  int levels = 0;
+  for (int dy = 0; dy <= rad; ++dy)
+    level_[static_cast<size_t>(dy)] =
+        dy > 0 && span_[static_cast<size_t>(dy)] == span_[static_cast<size_t>(dy - 1)]
+            ? level_[static_cast<size_t>(dy - 1)]
+            : levels++;
+  dilated_.resize(static_cast<size_t>(levels) * n);
   for (int r = 0; r < rows; ++r) {
-    int32_t* p = prefix.data() + static_cast<size_t>(r) * pw;
     const uint8_t* b = blocked.data.data() + static_cast<size_t>(r) * static_cast<size_t>(cols);
+    int32_t* p = prefix_.data();
+    p[0] = 0;
     for (int c = 0; c < cols; ++c) p[c + 1] = p[c] + (b[c] != 0 ? 1 : 0);
-  }
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) {
-      uint8_t v = 0;
-      for (int dy = -rad; dy <= rad && !v; ++dy) {
-        const int rr = r + dy;
-        if (rr < 0 || rr >= rows) continue;
-        const int w = span[static_cast<size_t>(std::abs(dy))];
-        const int c0 = std::max(0, c - w), c1 = std::min(cols, c + w + 1);
-        const int32_t* p = prefix.data() + static_cast<size_t>(rr) * pw;
-        if (p[c1] - p[c0] > 0) v = 1;
-      }
-      out(r, c) = v;
+    for (int dy = 0; dy <= rad; ++dy) {
+      if (dy > 0 && level_[static_cast<size_t>(dy)] == level_[static_cast<size_t>(dy - 1)])
+        continue;
+      const int w = span_[static_cast<size_t>(dy)];
+      uint8_t* h = dilated_.data() + static_cast<size_t>(level_[static_cast<size_t>(dy)]) * n +
+                   static_cast<size_t>(r) * static_cast<size_t>(cols);
+      const int lo = std::min(w, cols), hi = std::max(lo, cols - w - 1);
+      for (int c = 0; c < lo; ++c) h[c] = p[std::min(cols, c + w + 1)] > 0;
+      for (int c = lo; c < hi; ++c) h[c] = p[c + w + 1] - p[c - w] > 0;
+      for (int c = hi; c < cols; ++c) h[c] = p[cols] - p[std::max(0, c - w)] > 0;
     }
+  }
+  for (int r = 0; r < rows; ++r) {
+    uint8_t* o = out.data.data() + static_cast<size_t>(r) * static_cast<size_t>(cols);
+    std::fill(o, o + cols, uint8_t{0});
+    for (int dy = -rad; dy <= rad; ++dy) {
+      const int rr = r + dy;
+      if (rr < 0 || rr >= rows) continue;
+      const uint8_t* h = dilated_.data() +
+                         static_cast<size_t>(level_[static_cast<size_t>(std::abs(dy))]) * n +
+                         static_cast<size_t>(rr) * static_cast<size_t>(cols);
+      for (int c = 0; c < cols; ++c) o[c] |= h[c];
+    }
+  }
 }
 
 double octile_distance(const Cell& a, const Cell& b) {

@@ -2,6 +2,7 @@
 #include <beyond/mapping/projection.hpp>
 
 #include <cmath>
+#include <type_traits>
 
 namespace beyond {
 
@@ -68,39 +69,44 @@ void DepthProjector::project(const Frame& frame, const MapPose& pose, PointCloud
   const float span = dmax - dmin;
   // A value within this of a clip bound counts as clipped (render writes the bound exactly).
   const float eps_m = 1e-5f * std::max(1.f, dmax);
-  const bool norm = s.normalize_depth;
   const float* depth = frame.depth.data();
   MapPoint* pts = out.points.data();
-  for (size_t i = 0; i < n; ++i) {
-    const float v = depth[i];
-    float d;
-    uint8_t flags = kPointValid;
-    if (norm) {
-      d = dmin + v * span;
-      if (v <= 1e-6f)
-        flags = kPointClippedNear;
-      else if (v >= 1.f - 1e-6f)
-        flags = kPointClippedFar;
-    } else {
-      d = v;
-      if (v <= dmin + eps_m)
-        flags = kPointClippedNear;
-      else if (v >= dmax - eps_m)
-        flags = kPointClippedFar;
+  const float* dx = dir_x_.data();
+  const float* dy = dir_y_.data();
+  // Branch-free per pixel (selects, no jumps), one loop per depth encoding.
+  auto run = [&](auto normalized) {
+    for (size_t i = 0; i < n; ++i) {
+      const float v = depth[i];
+      float d;
+      bool near, far;
+      if constexpr (decltype(normalized)::value) {
+        d = dmin + v * span;
+        near = v <= 1e-6f;
+        far = !near && v >= 1.f - 1e-6f;
+      } else {
+        d = v;
+        near = v <= dmin + eps_m;
+        far = !near && v >= dmax - eps_m;
+      }
+      const bool finite = std::isfinite(d);
+      d = finite ? d : dmin;
+      const uint8_t flags = !finite || near ? kPointClippedNear
+                            : far           ? kPointClippedFar
+                                            : kPointValid;
+      const float x = dx[i] * d, y = dy[i] * d, z = -d;
+      MapPoint& p = pts[i];
+      p.x = r00 * x + r01 * y + r02 * z + cx;
+      p.y = r10 * x + r11 * y + r12 * z + cy;
+      p.z = r20 * x + r21 * y + r22 * z + cz;
+      p.depth = d;
+      p.pixel = static_cast<int32_t>(i);
+      p.flags = flags;
     }
-    if (!std::isfinite(d)) {
-      d = dmin;
-      flags = kPointClippedNear;
-    }
-    const float x = dir_x_[i] * d, y = dir_y_[i] * d, z = -d;
-    MapPoint& p = pts[i];
-    p.x = r00 * x + r01 * y + r02 * z + cx;
-    p.y = r10 * x + r11 * y + r12 * z + cy;
-    p.z = r20 * x + r21 * y + r22 * z + cz;
-    p.depth = d;
-    p.pixel = static_cast<int32_t>(i);
-    p.flags = flags;
-  }
+  };
+  if (s.normalize_depth)
+    run(std::true_type{});
+  else
+    run(std::false_type{});
 }
 
 Vec3d map_to_world(const Vec3d& map_point, const Vec3d& start_position, double start_yaw) {

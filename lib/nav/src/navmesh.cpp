@@ -43,18 +43,28 @@ QueryState::QueryState(const NavMesh::Impl* mesh, std::shared_ptr<const NavMesh:
 
 std::optional<Snapped> snap_poly(const QueryState& q, const Vec3f& p, const Vec3f& half_extents) {
   if (!p.allFinite() || !half_extents.allFinite()) return std::nullopt;
+  SnapCache& cache = q.snaps;
+  for (size_t i = 0; i < cache.used; ++i) {
+    const SnapCache::Entry& e = cache.entries[i];
+    if (e.point == p && e.half_extents == half_extents) return e.answer;
+  }
+  std::optional<Snapped> answer;
   Snapped s;
   float out[3] = {NAN, NAN, NAN};
   const dtStatus st =
       q.query->findNearestPoly(p.data(), half_extents.data(), &q.impl->filter, &s.ref, out);
-  if (dtStatusFailed(st) || s.ref == 0 || !std::isfinite(out[0]) || !std::isfinite(out[1]) ||
-      !std::isfinite(out[2]))
-    return std::nullopt;
-  s.point = Vec3f(out[0], out[1], out[2]);
-  return s;
+  if (!dtStatusFailed(st) && s.ref != 0 && std::isfinite(out[0]) && std::isfinite(out[1]) &&
+      std::isfinite(out[2])) {
+    s.point = Vec3f(out[0], out[1], out[2]);
+    answer = s;
+  }
+  cache.entries[cache.next] = {p, half_extents, answer};
+  cache.next = (cache.next + 1) % SnapCache::kSize;
+  cache.used = std::min(cache.used + 1, SnapCache::kSize);
+  return answer;
 }
 
-PathResult find_path(QueryState& q, const Vec3f& start, const Vec3f& goal) {
+PathResult find_path(QueryState& q, const Vec3f& start, const Vec3f& goal, bool with_points) {
   using S = PathResult::Status;
   PathResult r;
   const NavMesh::Impl& m = *q.impl;
@@ -74,7 +84,7 @@ PathResult find_path(QueryState& q, const Vec3f& start, const Vec3f& goal) {
   }
   if ((s->point - g->point).squaredNorm() < 1e-12f) {
     r.status = S::kOk;
-    r.points = {s->point, g->point};
+    if (with_points) r.points = {s->point, g->point};
     r.length = 0.0;
     return r;
   }
@@ -99,15 +109,15 @@ PathResult find_path(QueryState& q, const Vec3f& start, const Vec3f& goal) {
     r.status = S::kPartial;
     return r;
   }
-  r.points.reserve(static_cast<size_t>(npoints));
+  if (with_points) r.points.reserve(static_cast<size_t>(npoints));
   double length = 0.0;
+  Vec3f prev = Vec3f::Zero();
   for (int i = 0; i < npoints; ++i) {
     const float* p = &q.straight[static_cast<size_t>(i) * 3];
-    r.points.emplace_back(p[0], p[1], p[2]);
-    if (i > 0)
-      length += (r.points[static_cast<size_t>(i)] - r.points[static_cast<size_t>(i - 1)])
-                    .cast<double>()
-                    .norm();
+    const Vec3f cur(p[0], p[1], p[2]);
+    if (with_points) r.points.push_back(cur);
+    if (i > 0) length += (cur - prev).cast<double>().norm();
+    prev = cur;
   }
   r.length = length;
   r.status = S::kOk;
@@ -330,8 +340,8 @@ std::optional<int> NavQuery::island_of(const Vec3f& point) const {
   return i;
 }
 
-PathResult NavQuery::path(const Vec3f& start, const Vec3f& goal) const {
-  return detail::find_path(*s_, start, goal);
+PathResult NavQuery::path(const Vec3f& start, const Vec3f& goal, bool with_points) const {
+  return detail::find_path(*s_, start, goal, with_points);
 }
 
 Vec3f NavQuery::try_step(const Vec3f& from, const Vec3f& to, bool sliding) const {
@@ -441,7 +451,7 @@ std::optional<int> NavMesh::island_of(const Vec3f& point) const {
 
 PathResult NavMesh::path(const Vec3f& start, const Vec3f& goal) const {
   PooledQuery q(impl_);
-  return detail::find_path(*q, start, goal);
+  return detail::find_path(*q, start, goal, true);
 }
 
 Vec3f NavMesh::try_step(const Vec3f& from, const Vec3f& to, bool sliding) const {

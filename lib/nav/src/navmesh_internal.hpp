@@ -39,22 +39,37 @@ double triangle_area(const Triangle& t);
 /// Per-thread scratch: a Detour query and result buffers.
 /// `keep_alive` is set for NavQuery objects (they may outlive every NavMesh handle) and left
 /// empty for the states pooled inside the mesh itself (which would otherwise form a cycle).
+struct Snapped {
+  dtPolyRef ref = 0;
+  Vec3f point = Vec3f::Zero();
+};
+
+/// The last few snap_poly() answers of one query state. findNearestPoly is a pure function of
+/// the mesh, the point and the box, and a follower asks it again and again for the same points
+/// (the goal of every path query of a step, the agent's position of every step it simulates):
+/// equal inputs (bit for bit) get the stored answer.
+struct SnapCache {
+  struct Entry {
+    Vec3f point, half_extents;
+    std::optional<Snapped> answer;
+  };
+  static constexpr size_t kSize = 8;
+  std::array<Entry, kSize> entries;
+  size_t used = 0, next = 0;
+};
+
 struct QueryState {
   const NavMesh::Impl* impl;
   std::shared_ptr<const NavMesh::Impl> keep_alive;
   std::unique_ptr<dtNavMeshQuery, NavQueryDeleter> query;
   std::vector<dtPolyRef> polys;
   std::vector<float> straight;
+  mutable SnapCache snaps;  ///< one thread at a time, like the query
   QueryState(const NavMesh::Impl* mesh, std::shared_ptr<const NavMesh::Impl> keep);
 };
 
-struct Snapped {
-  dtPolyRef ref = 0;
-  Vec3f point = Vec3f::Zero();
-};
-
 std::optional<Snapped> snap_poly(const QueryState& q, const Vec3f& p, const Vec3f& half_extents);
-PathResult find_path(QueryState& q, const Vec3f& start, const Vec3f& goal);
+PathResult find_path(QueryState& q, const Vec3f& start, const Vec3f& goal, bool with_points);
 Vec3f try_step(QueryState& q, const Vec3f& from, const Vec3f& to, bool sliding);
 
 }  // namespace detail

@@ -164,23 +164,33 @@ struct NearestTargetConfig {
   double approach_distance = 0.6;       ///< approach point within this of a target cell (m)
   double goal_clearance = 0.0;          ///< predicted cells keep this from obstacles (m)
   std::optional<double> stop_distance;  ///< STOP within this map distance of a target (m)
+  /// Keep the approach cell and its path while they stay valid (PlanningGrid::kept_goal) and no
+  /// newly seen target cell can be nearer; false: choose afresh on every step.
+  bool keep_plan = true;
 };
 const ParamTable<NearestTargetConfig>& nearest_target_table();
 
 class NearestTargetSelector : public GoalSelector {
  public:
   explicit NearestTargetSelector(const NearestTargetConfig& config) : config_(config) {}
-  void reset(const EpisodeInfo&) override {}
+  void reset(const EpisodeInfo&) override {
+    seen_targets_.clear();
+    eligible_.clear();
+  }
   double clearance() const override { return config_.goal_clearance; }
   GoalChoice select(StepContext& ctx) override;
 
  private:
   bool stop_rule(StepContext& ctx) const;
   bool approach(StepContext& ctx, GoalChoice& out);
+  bool keep_approach(StepContext& ctx, const std::vector<Cell>& sorted_targets, int rad);
   void frontier(StepContext& ctx, GoalChoice& out);
   NearestTargetConfig config_;
-  Grid<uint8_t> mark_;    ///< approach cells of the current step (reused)
-  Grid<uint8_t> wanted_;  ///< eligible frontier cells of the current step (reused)
+  Grid<uint8_t> mark_;              ///< approach cells of the current step (reused)
+  Grid<uint8_t> wanted_;            ///< eligible frontier cells of the current step (reused)
+  std::vector<Cell> seen_targets_;  ///< target cells of the last approach, sorted
+  std::vector<Cell> eligible_;      ///< eligible frontier cells of the last frontier step, sorted
+  std::vector<Cell> sorted_;        ///< scratch
 };
 
 /// Navigation "oracle-follower" and the shared greedy follower (greedy_follower.hpp).

@@ -53,13 +53,34 @@ class PlanningGrid {
   /// wanted cell, and all wanted cells at its distance, then read their exact values. False when
   /// no wanted cell is reachable (the field is then complete).
   bool settle_agent_field_until(const Grid<uint8_t>& wanted);
-  /// Settles the agent's field until all `count` cells marked in `wanted` are settled (or the
-  /// front is exhausted: the unreachable ones then read kUnreachable, exactly).
-  void settle_agent_field_all(const Grid<uint8_t>& wanted, size_t count);
+  /// The path from the agent's cell to `local_goal` (a local cell): steepest descent on the
+  /// agent's field from the goal, reversed (agent first, goal last). The field is settled as far
+  /// as the goal first (nothing more when it already is), so one field serves both the goal
+  /// choice and the path. nullopt when the goal is outside, blocked in inflated() or unreachable.
+  /// Path reuse: the path is kept (map cells) for later steps. When this step's kept_goal() is
+  /// `local_goal`, the path is the kept one's remainder from the agent instead (no settling).
+  std::optional<std::vector<Cell>> path_from_agent(const Cell& local_goal);
+
+  /// The goal (map cell) of the path kept from an earlier path_from_agent() when that path still
+  /// leads there on this step's grid: the agent's cell within 2 cells (Euclidean) of one of its
+  /// next 40 cells and in line of sight of it on inflated(), and every cell from there on free in
+  /// inflated(). nullopt otherwise (or when nothing is kept). Checked once per prepared grid.
+  std::optional<Cell> kept_goal();
+  /// The length (cells) of the kept remainder, from the agent; valid after kept_goal() gave a
+  /// goal.
+  double kept_length() const { return kept_length_; }
+  /// Drops the kept path (a new episode, or a selector that replans every step).
+  void forget_path();
   FastMarching& fast_marching() { return fm_; }
 
  private:
+  bool check_kept();
   int row0_ = 0, col0_ = 0;
+  Cell agent_;              ///< the agent's map cell of the prepared grid
+  std::vector<Cell> kept_;  ///< the kept path (map cells), agent first
+  size_t kept_at_ = 0;      ///< where the agent joins it (this step, when valid)
+  int kept_state_ = 0;      ///< 0 not checked on this grid, 1 valid, 2 not
+  double kept_length_ = 0.0;
   Grid<uint8_t> blocked_, inflated_, clear_;
   Grid<float> from_agent_;
   Inflater inflater_;         ///< buffers reused step after step

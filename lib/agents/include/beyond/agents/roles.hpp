@@ -154,9 +154,11 @@ struct StepContext {
 
 /// What the goal selection chose this step.
 struct GoalChoice {
-  std::optional<StopReason> stop;   ///< its STOP rule fired
-  bool target = false;              ///< the goal is at the target (not an exploration goal)
-  std::vector<Cell> cells;          ///< goal set (map cells: approach cells, a frontier cluster)
+  std::optional<StopReason> stop;  ///< its STOP rule fired
+  bool target = false;             ///< the goal is at the target (not an exploration goal)
+  /// The goal set the point was chosen from (map cells: the approach cells, reachable or not; a
+  /// frontier cluster's eligible cells); the point is its cell nearest on the agent's field.
+  std::vector<Cell> cells;
   std::optional<Cell> point;        ///< the single predicted cell (none: nothing to aim at)
   std::optional<Vec3d> point_goal;  ///< a metric point goal (PointNav), map frame
   double stop_distance = 0.0;       ///< the point goal's STOP distance (m), when point_goal

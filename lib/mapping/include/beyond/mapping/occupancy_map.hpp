@@ -137,6 +137,10 @@ class OccupancyMap {
   std::vector<uint16_t> hits_;      ///< obstacle points per cell this frame (size * size)
   std::vector<uint32_t> hit_list_;  ///< cells with hits_ > 0
   std::vector<float> bin_obstacle_, bin_seen_;
+  std::vector<int32_t> pt_bin_;  ///< per used point: its bin, squared horizontal distance, kind
+  std::vector<float> pt_d2_;
+  std::vector<uint8_t> pt_kind_;
+  mutable std::vector<uint8_t> frontier_mark_;  ///< frontier_clusters' scratch
 };
 
 }  // namespace beyond

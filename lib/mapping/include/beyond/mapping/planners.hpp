@@ -37,8 +37,9 @@ namespace beyond {
 constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
 /// out = blocked dilated by a disc: a cell is blocked when some blocked cell's centre lies within
-/// `radius_cells` (Euclidean, in cells) of its centre. radius <= 0 copies. Cost O(cells * disc
-/// width) (separable per-row spans).
+/// `radius_cells` (Euclidean, in cells) of its centre. radius <= 0 copies. Cost O(cells * (disc
+/// height + its distinct row widths)), in byte-wide loops (one horizontal dilation per distinct
+/// row width of the disc, then an OR over the disc's rows).
 void inflate(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out);
 
 /// inflate() with its buffers (the per-row prefix counts and the disc spans) kept between calls,
@@ -48,8 +49,9 @@ class Inflater {
   void run(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out);
 
  private:
-  std::vector<int> span_;
+  std::vector<int> span_, level_;
   std::vector<int32_t> prefix_;
+  std::vector<uint8_t> dilated_;
 };
 
 /// Octile distance (cells) between two cells: the 8-connected shortest path on an empty grid.

@@ -156,8 +156,9 @@ class NavQuery {
   bool is_navigable(const Vec3f& point, float max_y_delta = 0.5f) const;
   /// Island index of the polygon `point` snaps to (Habitat's snap box), or nullopt.
   std::optional<int> island_of(const Vec3f& point) const;
-  /// Shortest path between the snapped start and goal (see PathResult).
-  PathResult path(const Vec3f& start, const Vec3f& goal) const;
+  /// Shortest path between the snapped start and goal (see PathResult). with_points = false:
+  /// the same status and length, points left empty (no allocation).
+  PathResult path(const Vec3f& start, const Vec3f& goal, bool with_points = true) const;
   /// Moves from `from` toward `to` on the mesh (Habitat's tryStep / tryStepNoSliding).
   /// sliding = false: stops where the segment first crosses the mesh boundary.
   /// sliding = true: Detour moveAlongSurface (slides along the boundary).
