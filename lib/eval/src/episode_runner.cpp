@@ -96,10 +96,19 @@ void run_steps(EvalWorker& w, const EvalScene& scene, const EvalContext& ctx, co
   if (pointnav) point_goal = to_start_frame(task.start_state(), ep.goals[0].position);
   // The evaluator itself needs the semantic image on ObjectNav (First Target Observation).
   const SensorMask mask = pointnav ? w.sensors : w.sensors | kSensorSemantic;
+  // The renderer is a function of the pose: when an action left the camera where it was (a
+  // move into a wall, a baseline stuck in a corner), the frame in the buffer is this step's.
+  std::optional<CameraPose> rendered;
+  bool visible = false;
   while (!task.done()) {
     const AgentState& s = task.state();
-    render(*scene.rays, *scene.look, ctx.camera, camera_pose(s), mask, w.frame);
-    const bool visible = !pointnav && target_in_view(w.frame, is_target);
+    const CameraPose pose = camera_pose(s);
+    if (!rendered || !(rendered->position == pose.position && rendered->yaw == pose.yaw &&
+                       rendered->tilt == pose.tilt)) {
+      render(*scene.rays, *scene.look, ctx.camera, pose, mask, w.frame);
+      visible = !pointnav && target_in_view(w.frame, is_target);
+      rendered = pose;
+    }
     Observation obs;
     obs.frame = &w.frame;
     obs.step = task.steps();
