@@ -5,6 +5,10 @@
 // with goal points shared by several episodes (the shared field cache) and with one goal point
 // per episode (a field built per episode), and the bare cost of one single-source field.
 //
+// forward-only spends most of its steps pressed against a wall: such a step leaves the camera
+// where it was, and the evaluator then reuses the frame instead of rendering it again (same
+// results), so its steps/s is mostly the cost of the task and the agent, not of rendering.
+//
 // Steps/s count only the episode loops (EvalSummary::episode_seconds: rendering, agent, task), not
 // scene loading or the ObjectNav goal fields built before them.
 //
