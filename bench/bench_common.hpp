@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the bench/*.cpp executables.
 #include <beyond/core/rng.hpp>
+#include <beyond/eval/runner.hpp>
 #include <beyond/render/camera.hpp>
 #include <beyond/scene/procgen.hpp>
 #include <beyond/scene/scene.hpp>
@@ -9,6 +10,29 @@
 #include <vector>
 
 namespace beyond::bench {
+
+/// `beyond eval` (run_eval) of `pipeline` on `episodes`, scenes under `scenes_dir`, into
+/// `out_dir` (emptied first), navmeshes cached in `cache_dir`, no progress line.
+inline EvalSummary eval_run(const fs::path& episodes, const fs::path& scenes_dir,
+                            const fs::path& out_dir, const fs::path& cache_dir,
+                            const std::string& pipeline, int threads, int max_episodes) {
+  EvalOptions o;
+  o.episodes = episodes;
+  o.scenes_dir = scenes_dir;
+  o.out_dir = out_dir;
+  fs::remove_all(o.out_dir);
+  o.pipeline = resolve_pipeline(pipeline);
+  o.cache_dir = cache_dir;
+  o.threads = threads;
+  o.max_episodes = max_episodes;
+  o.progress = false;
+  return run_eval(o);
+}
+
+/// Agent steps per second of a run's episode loops (EvalSummary::episode_seconds).
+inline double loop_steps_per_s(const EvalSummary& s) {
+  return s.episode_seconds > 0 ? static_cast<double>(s.steps) / s.episode_seconds : 0.0;
+}
 
 /// The generated demo house the sensor and mapping benches share.
 inline Scene bench_house() {

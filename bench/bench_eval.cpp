@@ -31,6 +31,7 @@
 #include <string>
 
 #include "../tests/common/generation.hpp"
+#include "bench_common.hpp"
 
 using namespace beyond;
 
@@ -42,23 +43,14 @@ double now_s() {
 
 struct Run {
   EvalSummary s;
-  double steps_per_s() const { return s.episode_seconds > 0 ? s.steps / s.episode_seconds : 0; }
+  double steps_per_s() const { return bench::loop_steps_per_s(s); }
 };
 
 Run run(const fs::path& dir, const fs::path& episodes, const std::string& pipeline, int threads,
         int max_episodes, const std::string& name) {
-  EvalOptions o;
-  o.episodes = episodes;
-  o.scenes_dir = dir;
-  o.out_dir = dir / "runs" / name;
-  fs::remove_all(o.out_dir);
-  o.pipeline = resolve_pipeline(pipeline);
-  o.cache_dir = dir / "cache";
-  o.threads = threads;
-  o.max_episodes = max_episodes;
-  o.progress = false;
   Run r;
-  r.s = run_eval(o);
+  r.s = bench::eval_run(episodes, dir, dir / "runs" / name, dir / "cache", pipeline, threads,
+                        max_episodes);
   return r;
 }
 
@@ -122,10 +114,7 @@ int main(int argc, char** argv) {
                              "max_retries": 2000})");
     j["episodes_per_class"] = per_class;
     j["bins"] = test::demo_sets_bins();
-    const EpisodeSpec spec = EpisodeSpec::from_json(j, "bench-spec");
-    const GenerateOptions g = test::quiet_generate_options(2, 3, "scenes", dir / "cache");
-    write_episode_sets(generate_episode_sets({dir / "scenes" / "bench_house.glb"}, spec, g), spec,
-                       dir / "episodes");
+    test::write_house_episodes(dir, "bench_house.glb", j, "bench-spec", 3);
   }
   std::printf("setup (house, navmesh, episodes): %.1f s in %s\n", now_s() - t_gen,
               dir.string().c_str());

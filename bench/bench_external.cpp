@@ -179,10 +179,7 @@ int main(int argc, char** argv) {
                              "max_retries": 4000,
                              "bins": [{"name": "all", "geodesic_min": 1, "geodesic_max": 8}]})");
     j["episodes_per_class"] = per_class;
-    const EpisodeSpec spec = EpisodeSpec::from_json(j, "bench-spec");
-    const GenerateOptions g = test::quiet_generate_options(2, 3, "scenes", dir / "cache");
-    write_episode_sets(generate_episode_sets({dir / "scenes" / "bench_house.glb"}, spec, g), spec,
-                       dir / "episodes");
+    test::write_house_episodes(dir, "bench_house.glb", j, "bench-spec", 3);
   }
   std::printf("setup (house, navmesh, episodes): %.1f s in %s\n", now_s() - t_gen,
               dir.string().c_str());

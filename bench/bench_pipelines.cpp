@@ -27,12 +27,15 @@
 #include <beyond/task/objectnav_task.hpp>
 
 #include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <map>
 #include <set>
+
+#include "bench_common.hpp"
 
 using namespace beyond;
 
@@ -61,17 +64,9 @@ void eval_throughput(const fs::path& episodes, const fs::path& scenes_dir, int m
     double rate[2] = {0, 0};
     EvalSummary last;
     for (int threads : {1, 2}) {
-      EvalOptions o;
-      o.episodes = episodes;
-      o.scenes_dir = scenes_dir;
-      o.out_dir = dir / (name + "_" + std::to_string(threads));
-      o.pipeline = resolve_pipeline(name);
-      o.cache_dir = dir / "cache";
-      o.threads = threads;
-      o.max_episodes = max_episodes;
-      o.progress = false;
-      last = run_eval(o);
-      rate[threads - 1] = last.episode_seconds > 0 ? last.steps / last.episode_seconds : 0.0;
+      last = bench::eval_run(episodes, scenes_dir, dir / (name + "_" + std::to_string(threads)),
+                             dir / "cache", name, threads, max_episodes);
+      rate[threads - 1] = bench::loop_steps_per_s(last);
     }
     if (name == "oracle") oracle_rate = rate[1];
     t.add_row({name, std::to_string(last.ran), std::to_string(last.steps), fmt(rate[0], 0),

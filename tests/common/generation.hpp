@@ -75,4 +75,15 @@ inline json demo_sets_bins() {
                  {"name": "set2", "geodesic_min": 4, "geodesic_max": 8, "min_ratio": 1.1}])");
 }
 
+/// Generates the episode sets of `spec` (a spec's JSON, named `spec_name` in errors) on the house
+/// dir/scenes/<scene_file> and writes them under dir/episodes: 2 threads, `seed`, scene ids
+/// "scenes/<file>", navmeshes cached in dir/cache, no progress line.
+inline void write_house_episodes(const fs::path& dir, const std::string& scene_file,
+                                 const json& spec, const std::string& spec_name, uint64_t seed) {
+  const EpisodeSpec s = EpisodeSpec::from_json(spec, spec_name);
+  const GenerateOptions g = quiet_generate_options(2, seed, "scenes", dir / "cache");
+  write_episode_sets(generate_episode_sets({dir / "scenes" / scene_file}, s, g), s,
+                     dir / "episodes");
+}
+
 }  // namespace beyond::test

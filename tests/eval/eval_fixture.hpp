@@ -25,10 +25,7 @@ struct EvalFixture {
     json j = json::parse(R"({"classes": ["chair", "bed", "potted plant", "couch"],
                              "episodes_per_class": 4, "max_retries": 500})");
     j["bins"] = demo_sets_bins();
-    const EpisodeSpec spec = EpisodeSpec::from_json(j, "tiny-spec");
-    const GenerateOptions g = quiet_generate_options(2, 5, "scenes", dir / "cache");
-    write_episode_sets(generate_episode_sets({dir / "scenes" / "house_t.glb"}, spec, g), spec,
-                       dir / "episodes");
+    write_house_episodes(dir, "house_t.glb", j, "tiny-spec", 5);
   }
   ~EvalFixture() { fs::remove_all(dir); }
 };

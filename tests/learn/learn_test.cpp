@@ -39,10 +39,7 @@ struct LearnFixture {
     json bins = demo_sets_bins();
     bins.erase(2);
     j["bins"] = bins;
-    const EpisodeSpec spec = EpisodeSpec::from_json(j, "learn-spec");
-    const GenerateOptions g = quiet_generate_options(2, 5, "scenes", dir / "cache");
-    write_episode_sets(generate_episode_sets({dir / "scenes" / "house_l.glb"}, spec, g), spec,
-                       dir / "episodes");
+    write_house_episodes(dir, "house_l.glb", j, "learn-spec", 5);
   }
   ~LearnFixture() { fs::remove_all(dir); }
 };

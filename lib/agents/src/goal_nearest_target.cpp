@@ -70,9 +70,9 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
   // Approach cells: cells off the clearance within approach_distance of a target cell; the
   // point is the one nearest on the agent's field (unreachable ones never are).
   const int rad = static_cast<int>(std::floor(config_.approach_distance / g.resolution));
-  // The agent's field as far as the nearest candidate and its ties (all of it when none is
-  // reachable): the candidates settled then read exact values, the others kUnreachable and
-  // cannot be nearer.
+  // out.cells: the candidates, once each, in target order. The agent's field as far as the
+  // nearest candidate and its ties (all of it when none is reachable): the candidates settled
+  // then read exact values, the others kUnreachable and cannot be nearer.
   wanted_.assign(grid.inflated().rows, grid.inflated().cols, 0);
   for (const Cell& t : targets) {
     const Cell tl = grid.local(t);
@@ -82,6 +82,7 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
         if (dr * dr + dc * dc > rad * rad || !wanted_.inside(q) || wanted_[q] || grid.clear()[q])
           continue;
         wanted_[q] = 1;
+        out.cells.push_back(grid.global(q));
       }
   }
   sorted_ = targets;
@@ -89,18 +90,6 @@ bool NearestTargetSelector::approach(StepContext& ctx, GoalChoice& out) {
   const bool keep = config_.keep_plan && keep_approach(ctx, sorted_, rad);
   seen_targets_.swap(sorted_);
   if (!keep) grid.settle_agent_field_until(wanted_);
-  mark_.assign(grid.inflated().rows, grid.inflated().cols, 0);
-  for (const Cell& t : targets) {
-    const Cell tl = grid.local(t);
-    for (int dr = -rad; dr <= rad; ++dr)
-      for (int dc = -rad; dc <= rad; ++dc) {
-        const Cell q{tl.row + dr, tl.col + dc};
-        if (dr * dr + dc * dc > rad * rad || !mark_.inside(q) || mark_[q]) continue;
-        if (grid.clear()[q]) continue;
-        mark_[q] = 1;
-        out.cells.push_back(grid.global(q));
-      }
-  }
   if (keep) {
     out.point = grid.kept_goal();
     out.target = true;

@@ -186,8 +186,7 @@ class NearestTargetSelector : public GoalSelector {
   bool keep_approach(StepContext& ctx, const std::vector<Cell>& sorted_targets, int rad);
   void frontier(StepContext& ctx, GoalChoice& out);
   NearestTargetConfig config_;
-  Grid<uint8_t> mark_;              ///< approach cells of the current step (reused)
-  Grid<uint8_t> wanted_;            ///< eligible frontier cells of the current step (reused)
+  Grid<uint8_t> wanted_;            ///< approach or eligible frontier cells of this step (reused)
   std::vector<Cell> seen_targets_;  ///< target cells of the last approach, sorted
   std::vector<Cell> eligible_;      ///< eligible frontier cells of the last frontier step, sorted
   std::vector<Cell> sorted_;        ///< scratch
