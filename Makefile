@@ -46,10 +46,10 @@ test-slurm: build
 
 # What `make demo` evaluates: the baselines on all 512 episodes of each ObjectNav set, the
 # map-based pipelines (slower: planning on their own maps; `beyond` runs the shipped goal network,
-# models/goalnet-small) on DEMO_MAP_EPISODES of them, spread evenly over scenes and classes, and
+# models/goalnet-small, and `beyond-potential` the shipped potential head, models/potential) on DEMO_MAP_EPISODES of them, spread evenly over scenes and classes, and
 # the PointNav pipelines on the PointNav sets.
 DEMO_BASELINES    ?= oracle random forward-only
-DEMO_MAPPING      ?= beyond-oracle frontier beyond
+DEMO_MAPPING      ?= beyond-oracle frontier beyond beyond-potential
 DEMO_MAP_EPISODES ?= 128
 DEMO_POINTNAV     ?= exchangeable
 DEMO_SETS         := set0 set1 set2 set3
@@ -85,6 +85,9 @@ models: build
 	$(BEYOND) train goal-net --config small --episodes episodes/train/set3 --scenes-dir datasets \
 	  --out models/goalnet-small --steps 1400 --rounds 2 --max-episodes 0 --record-every 2 \
 	  --threads 2 --seed 1 --val-every 200 --checkpoint-every 50 $(RESUME)
+	$(BEYOND) train goal-net --config potential --episodes episodes/train/set3 --scenes-dir datasets \
+	  --out models/potential --steps 2000 --rounds 1 --max-episodes 0 --record-every 2 \
+	  --threads 2 --seed 1 --batch 16 --val-every 250 --checkpoint-every 100 $(RESUME)
 
 # The C++ package (headers, static libraries, lib/cmake/beyond, the beyond binary) under PREFIX.
 PREFIX ?= /usr/local

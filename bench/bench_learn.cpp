@@ -1,11 +1,12 @@
-// The goal network's inference cost per config (one forward call, batch 1, on one thread as the
-// evaluation workers run it), as a ratio to the small config in the same run, and the BLAS
-// library the process actually loaded (Debian's libblas.so.3 alternative: the reference BLAS is
-// much slower than OpenBLAS).
+// The goal network's and the potential head's inference cost per config (one forward call,
+// batch 1, on one thread as the evaluation workers run it), as a ratio to the small config in the
+// same run, and the BLAS library the process actually loaded (Debian's libblas.so.3 alternative:
+// the reference BLAS is much slower than OpenBLAS).
 //
 // Usage: bench_learn [REPEATS]   (default 20 calls per config after 2 warm-up calls)
 #include <beyond/core/table.hpp>
 #include <beyond/learn/goal_net.hpp>
+#include <beyond/learn/potential_net.hpp>
 
 #include <link.h>
 
@@ -67,9 +68,31 @@ int main(int argc, char** argv) {
                std::to_string(net.parameter_count()), fmt(ms, 2), fmt(ms / small_ms, 2)});
     if (sink < -1.0) std::cout << "";  // keeps the calls
   }
+  // The potential head (potential_net.hpp): one forward gives every class's potentials.
+  for (const std::string name : {"potential", "tiny-potential"}) {
+    const PotentialNetConfig c = PotentialNetConfig::preset(name);
+    const PotentialNet net(c, 1);
+    MapInput in;
+    in.channels = c.channels();
+    in.size = c.input_size;
+    in.values.assign(static_cast<size_t>(in.channels) * in.size * in.size, 0.f);
+    const size_t plane = static_cast<size_t>(in.size) * in.size;
+    for (int ch : {0, 5, 30, 31, 32})
+      for (size_t i = 0; i < plane; i += 31) in.values[static_cast<size_t>(ch) * plane + i] = 1.f;
+    std::vector<float> out;
+    for (int i = 0; i < 2; ++i) net.predict(in, out);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < repeats; ++i) net.predict(in, out);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        repeats;
+    t.add_row({name, std::to_string(c.channels()) + "x" + std::to_string(c.input_size) + "^2",
+               std::to_string(net.parameter_count()), fmt(ms, 2), fmt(ms / small_ms, 2)});
+  }
   std::set<std::string> blas;
   dl_iterate_phdr(collect_blas, &blas);
-  std::cout << "goal-net forward, batch 1, one torch thread (" << repeats << " calls each)\n"
+  std::cout << "goal-net and potential-net forward, batch 1, one torch thread (" << repeats
+            << " calls each)\n"
             << t.markdown() << "BLAS loaded:";
   for (const auto& b : blas) std::cout << "\n  " << b;
   std::cout << (blas.empty() ? " (none found)" : "") << "\n";

@@ -41,8 +41,12 @@ int run_goal_net(Options& a) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "trained " << o.out.string() << ": " << r.steps << " steps on " << r.train_samples
-              << " samples, validation MSE " << r.val_loss << ", mean goal error " << r.val_error_m
-              << " m (" << r.val_samples << " held-out samples), " << r.seconds << " s\n";
+              << " samples, validation MSE " << r.val_loss
+              << (o.config.find("potential") != std::string::npos
+                      ? ", mean error of the distance to the object "
+                      : ", mean goal error ")
+              << r.val_error_m << " m (" << r.val_samples << " held-out samples), " << r.seconds
+              << " s\n";
   }
   return kExitOk;
 }
@@ -61,9 +65,11 @@ beyond::cli::Runner setup(CLI::App& sub) {
       ->capture_default_str();
   g->add_option("--out", o->out, "Model folder: model.pt, card.json, train_log.jsonl, loss.png")
       ->required();
-  g->add_option("--config", o->train.config, "thesis (512 input, BatchNorm), small (128), tiny")
+  g->add_option("--config", o->train.config,
+                "thesis (512 input, BatchNorm), small (128), tiny; potential (PONI's object "
+                "potential UNet, one frontier-driven round), tiny-potential")
       ->capture_default_str()
-      ->check(CLI::IsMember({"thesis", "small", "tiny"}));
+      ->check(CLI::IsMember({"thesis", "small", "tiny", "potential", "tiny-potential"}));
   g->add_option("--steps", o->train.steps, "Optimiser steps in all")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000000));

@@ -450,3 +450,30 @@ TEST(PipelinePrivileges, BeyondOracleStopsAtANonNavigableGoal) {
   EXPECT_EQ(agent->act_with(obs, &o), Action::Stop);
   EXPECT_EQ(agent->stop_reason(), StopReason::kNonNavigableGoal);
 }
+
+TEST(PipelinePrivileges, NearestNavigableFollowerTurnsInsteadOfStoppingWhenNothingIsNavigable) {
+  class NowhereOracle : public SpyOracle {
+   public:
+    bool is_navigable(const Vec3f&) const override {
+      ++calls["is_navigable"];
+      return false;
+    }
+  };
+  PipelinePreset p =
+      pipeline_from_json(json::parse(R"({"agent": "beyond-oracle", "privileged": true,
+                      "params": {"navigation": {"type": "oracle-follower",
+                                                "non_navigable": "nearest-navigable"}}})"),
+                         "test");
+  auto agent = modular(p);
+  ASSERT_TRUE(agent);
+  EpisodeInfo info;
+  info.sensor = sensor_preset("fast");
+  agent->reset(info, 3);
+  const Frame f = test::far_frame(info.sensor);
+  NowhereOracle o;
+  Observation obs;
+  obs.frame = &f;
+  // The goal and every point within 1 m of it were tried; none is navigable: a turn, no STOP.
+  EXPECT_EQ(agent->act_with(obs, &o), Action::TurnLeft);
+  EXPECT_GT(o.calls["is_navigable"], 100);
+}

@@ -61,10 +61,20 @@ TEST(CliEval, ListAndDescribePipelines) {
   const json j = json::parse(list.out);
   std::vector<std::string> names;
   for (const auto& p : j) names.push_back(p["name"].get<std::string>());
-  // lib/agents' presets and lib/learn's learned pipelines (beyond, beyond-planner, beyond-snap).
-  const std::vector<std::string> expected = {
-      "beyond",   "beyond-oracle", "beyond-planner", "beyond-snap", "exchangeable",
-      "external", "forward-only",  "frontier",       "oracle",      "random"};
+  // lib/agents' presets and lib/learn's learned pipelines (beyond, beyond-planner,
+  // beyond-potential, beyond-potential-planner, beyond-snap).
+  const std::vector<std::string> expected = {"beyond",
+                                             "beyond-oracle",
+                                             "beyond-planner",
+                                             "beyond-potential",
+                                             "beyond-potential-planner",
+                                             "beyond-snap",
+                                             "exchangeable",
+                                             "external",
+                                             "forward-only",
+                                             "frontier",
+                                             "oracle",
+                                             "random"};
   EXPECT_EQ(names, expected);
   const Outcome d = cli("eval --describe exchangeable --json");
   ASSERT_EQ(d.rc, kExitOk) << d.err;

@@ -21,61 +21,10 @@
 
 #include "../common/cli.hpp"
 #include "../common/generation.hpp"
+#include "learn_fixture.hpp"
 
 using namespace beyond;
 using namespace beyond::test;
-
-namespace {
-
-/// A small generated house with 3 episodes per class on set0 and set1.
-struct LearnFixture {
-  fs::path dir;
-  LearnFixture() {
-    dir = fs::temp_directory_path() / ("beyond_learn_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    save_scene(generate_house("house_l", 4, small_house_settings(100.f, 25, 50)), dir / "scenes");
-    json j = json::parse(R"({"classes": ["chair", "bed", "couch", "potted plant"],
-                             "episodes_per_class": 3, "max_retries": 500})");
-    json bins = demo_sets_bins();
-    bins.erase(2);
-    j["bins"] = bins;
-    write_house_episodes(dir, "house_l.glb", j, "learn-spec", 5);
-  }
-  ~LearnFixture() { fs::remove_all(dir); }
-};
-
-const LearnFixture& fixture() {
-  static LearnFixture f;
-  return f;
-}
-
-GoalNetTrainOptions tiny_options(const std::string& out, int steps, int rounds = 1) {
-  const LearnFixture& f = fixture();
-  GoalNetTrainOptions o;
-  o.episodes = f.dir / "episodes" / "set0";
-  o.scenes_dir = f.dir;
-  o.out = f.dir / "models" / out;
-  o.cache_dir = f.dir / "cache";
-  o.config = "tiny";
-  o.steps = steps;
-  o.rounds = rounds;
-  o.threads = 1;
-  o.seed = 3;
-  o.progress = false;
-  o.log_every = 10;
-  o.val_every = 20;
-  o.checkpoint_every = 10;
-  return o;
-}
-
-std::vector<json> read_log(const fs::path& p) {
-  std::vector<json> out;
-  std::ifstream f(p);
-  for (std::string line; std::getline(f, line);) out.push_back(json::parse(line));
-  return out;
-}
-
-}  // namespace
 
 TEST(GoalNetConfig, ThesisConfigIsTable51) {
   const GoalNetConfig t = GoalNetConfig::preset("thesis");

@@ -11,22 +11,13 @@ namespace beyond {
 
 const ParamTable<NearestTargetConfig>& nearest_target_table() {
   using C = NearestTargetConfig;
-  static const ParamTable<C> t =
-      ParamTable<C>()
-          .choice("frontier", &C::frontier, {"nearest", "largest"},
-                  "which frontier cluster to explore while the target is unseen")
-          .integer("min_frontier_size", &C::min_frontier_size, 1, 1000, "cells",
-                   "smallest frontier cluster considered")
-          .number("approach_distance", &C::approach_distance, 0.05, 1.5, "m",
-                  "approach points lie within this of a target cell")
-          .number("goal_clearance", &C::goal_clearance, 0, 1, "m",
-                  "predicted cells keep this from mapped obstacles")
-          .optional_number("stop_distance", &C::stop_distance, 0, 2, "m",
-                           "STOP within this map distance of a target cell (null: never; the "
-                           "navigation decides)",
-                           /*lo_open=*/true)
-          .boolean("keep_plan", &C::keep_plan,
-                   "keep the approach cell and its path while valid (false: replan every step)");
+  static ParamTable<C> t = [] {
+    ParamTable<C> r;
+    r.choice("frontier", &C::frontier, {"nearest", "largest"},
+             "which frontier cluster to explore while the target is unseen");
+    add_target_rows(r);
+    return r;
+  }();
   return t;
 }
 

@@ -5,7 +5,10 @@
 #include <beyond/agents/registry.hpp>
 #include <beyond/core/error.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <vector>
 
 namespace beyond {
 
@@ -14,7 +17,11 @@ const ParamTable<FollowerConfig>& follower_table() {
       ParamTable<FollowerConfig>()
           .integer("depth", &FollowerConfig::depth, 1, 5, "actions", "actions searched ahead")
           .number("inflation", &FollowerConfig::inflation, 0, 1, "m",
-                  "obstacle inflation of the agent's map, where the goal selector picks goals");
+                  "obstacle inflation of the agent's map, where the goal selector picks goals")
+          .choice("non_navigable", &FollowerConfig::non_navigable, {"stop", "nearest-navigable"},
+                  "a non-navigable or unreachable goal: stop (the thesis' early STOP) or "
+                  "nearest-navigable (ours: the navigable, reachable point nearest to it within "
+                  "1 m; none: turn)");
   return t;
 }
 
@@ -36,6 +43,13 @@ class OracleFollower : public Navigator {
           "(\"privileged\": true)");
     const NavigationOracle& oracle = *ctx.oracle;
     Decision d = follow(ctx, oracle, *goals.goal);
+    if (config_.non_navigable == "nearest-navigable" &&
+        (d.stop == StopReason::kNonNavigableGoal || d.stop == StopReason::kUnreachableGoal)) {
+      const auto near = nearest_navigable(ctx, oracle, *goals.goal);
+      if (!near) return Decision::act(Action::TurnLeft);
+      goals.goal = *near;
+      d = follow(ctx, oracle, *goals.goal);
+    }
     // The follower's arrival stands for "within the success distance": the rule replaces the goal.
     if (arrived(d) && goals.temporal && !goals.rule.replaced()) {
       goals.rule.force();
@@ -55,6 +69,31 @@ class OracleFollower : public Navigator {
  private:
   static bool arrived(const Decision& d) {
     return d.action == Action::Stop && d.stop == StopReason::kArrived;
+  }
+
+  /// The map point nearest to `goal` (cell centres within 1 m, nearest first) that is navigable
+  /// and reachable from the agent on the true navmesh.
+  std::optional<Vec2d> nearest_navigable(const StepContext& ctx, const NavigationOracle& oracle,
+                                         const Vec2d& goal) const {
+    const GridGeometry& g = ctx.map->occupancy().geometry();
+    const Cell c = g.cell_of(goal.x(), goal.y());
+    const int rad = static_cast<int>(std::ceil(1.0 / g.resolution));
+    std::vector<std::pair<int, Cell>> ring;
+    for (int dr = -rad; dr <= rad; ++dr)
+      for (int dc = -rad; dc <= rad; ++dc)
+        if (dr * dr + dc * dc <= rad * rad)
+          ring.push_back({dr * dr + dc * dc, Cell{c.row + dr, c.col + dc}});
+    std::stable_sort(ring.begin(), ring.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    const AgentState& start = oracle.start();
+    const Vec3f me =
+        from_start_frame(start, Vec3d(ctx.pose.x, ctx.pose.y, ctx.pose.z)).cast<float>();
+    for (const auto& [d2, q] : ring) {
+      const Vec2d xz = g.center_of(q);
+      const Vec3f w = from_start_frame(start, Vec3d(xz.x(), ctx.pose.y, xz.y())).cast<float>();
+      if (oracle.is_navigable(w) && oracle.path_distance(me, w)) return xz;
+    }
+    return std::nullopt;
   }
 
   Decision follow(const StepContext& ctx, const NavigationOracle& oracle, const Vec2d& goal) const {

@@ -140,11 +140,32 @@ int64_t GoalNet::parameter_count() const {
 }
 
 void GoalNet::save(const fs::path& model_dir, const json& card) const {
+  json c = card;
+  c["config"] = impl_->config.to_json();
+  c["parameters"] = parameter_count();
+  save_model_files(model_dir, "goal-net", c,
+                   [&](const fs::path& p) { torch::save(impl_->net, p.string()); });
+}
+
+GoalNet GoalNet::load(const fs::path& model_dir) {
+  const json card = read_model_card(model_dir, "goal-net");
+  const fs::path card_path = model_dir / "card.json";
+  auto impl = std::make_unique<Impl>();
+  impl->config = GoalNetConfig::from_json(card["config"], card_path.string());
+  impl->net = GoalNetModule(impl->config);
+  load_model_weights(model_dir, impl->config.name,
+                     [&](const fs::path& p) { torch::load(impl->net, p.string()); });
+  impl->net->eval();
+  return GoalNet(std::move(impl));
+}
+
+void save_model_files(const fs::path& model_dir, const std::string& kind, const json& card,
+                      const std::function<void(const fs::path&)>& write_weights) {
   fs::create_directories(model_dir);
   const fs::path model = model_dir / "model.pt";
   const fs::path tmp = model_dir / "model.pt.tmp.save";
   try {
-    torch::save(impl_->net, tmp.string());
+    write_weights(tmp);
   } catch (const c10::Error& e) {
     throw Error(model.string() + ": cannot write the model: " + e.what_without_backtrace());
   }
@@ -152,15 +173,13 @@ void GoalNet::save(const fs::path& model_dir, const json& card) const {
   fs::rename(tmp, model);
   json c = card;
   c["format"] = "beyond-model/1";
-  c["kind"] = "goal-net";
-  c["config"] = impl_->config.to_json();
-  c["parameters"] = parameter_count();
+  c["kind"] = kind;
   c["model_file"] = "model.pt";
   c["sha256"] = sha;
   write_json(model_dir / "card.json", c);
 }
 
-GoalNet GoalNet::load(const fs::path& model_dir) {
+json read_model_card(const fs::path& model_dir, const std::string& kind) {
   const fs::path card_path = model_dir / "card.json";
   const fs::path model = model_dir / "model.pt";
   if (!fs::is_regular_file(card_path))
@@ -168,28 +187,28 @@ GoalNet GoalNet::load(const fs::path& model_dir) {
                      "no model card (a model directory holds card.json "
                      "and model.pt)");
   const json card = read_json(card_path);
-  if (!card.is_object() || card.value("kind", std::string()) != "goal-net")
-    throw InputError(card_path.string(), "kind", "not a goal-net model card");
+  if (!card.is_object() || card.value("kind", std::string()) != kind)
+    throw InputError(card_path.string(), "kind", "not a " + kind + " model card");
   if (!card.contains("config")) throw InputError(card_path.string(), "config", "missing");
-  const GoalNetConfig config = GoalNetConfig::from_json(card["config"], card_path.string());
   if (!fs::is_regular_file(model)) throw InputError(model.string(), "", "missing model file");
   const std::string want = card.value("sha256", std::string());
   const std::string got = sha256_file(model);
   if (want != got)
     throw InputError(card_path.string(), "sha256",
                      "model.pt has sha256 " + got + ", the card says " + want);
-  auto impl = std::make_unique<Impl>();
-  impl->config = config;
-  impl->net = GoalNetModule(config);
+  return card;
+}
+
+void load_model_weights(const fs::path& model_dir, const std::string& config_name,
+                        const std::function<void(const fs::path&)>& read_weights) {
+  const fs::path model = model_dir / "model.pt";
   try {
-    torch::load(impl->net, model.string());
+    read_weights(model);
   } catch (const c10::Error& e) {
     throw InputError(model.string(), "",
-                     "cannot read the weights for config \"" + config.name +
+                     "cannot read the weights for config \"" + config_name +
                          "\": " + first_line(e.what_without_backtrace()));
   }
-  impl->net->eval();
-  return GoalNet(std::move(impl));
 }
 
 std::string first_line(const std::string& s) {

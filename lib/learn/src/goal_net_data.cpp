@@ -1,5 +1,7 @@
 // The goal network's configs, its input (pooling, sparse storage, sample files) and sha256: the
 // parts of goal_net.hpp that need no torch.
+#include "binary_io.hpp"
+
 #include <beyond/core/error.hpp>
 #include <beyond/learn/goal_net.hpp>
 #include <beyond/mapping/semantic_map.hpp>
@@ -230,27 +232,6 @@ namespace {
 
 constexpr char kMagic[4] = {'B', 'G', 'S', '1'};
 
-template <class T>
-void put(std::string& b, const T& v) {
-  b.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-
-struct Reader {
-  const std::string& bytes;
-  size_t pos;
-  const fs::path& path;
-  template <class T>
-  T get() {
-    if (pos + sizeof(T) > bytes.size())
-      throw InputError(path.string(), "",
-                       "truncated sample file (at byte " + std::to_string(pos) + ")");
-    T v;
-    std::memcpy(&v, bytes.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
-  }
-};
-
 }  // namespace
 
 void write_samples(const fs::path& path, const std::vector<GoalSample>& samples) {
@@ -276,7 +257,7 @@ std::vector<GoalSample> read_samples(const fs::path& path) {
   const std::string bytes = read_file(path);
   if (bytes.size() < 12 || bytes.compare(0, 4, kMagic, 4) != 0)
     throw InputError(path.string(), "", "not a goal-net sample file (expected \"BGS1\")");
-  Reader r{bytes, 4, path};
+  SampleReader r{bytes, 4, path};
   const uint64_t n = r.get<uint64_t>();
   std::vector<GoalSample> out;
   for (uint64_t i = 0; i < n; ++i) {

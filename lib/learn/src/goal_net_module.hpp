@@ -4,6 +4,7 @@
 
 #include <torch/torch.h>
 
+#include <functional>
 #include <string>
 
 namespace beyond {
@@ -36,5 +37,16 @@ struct GoalNet::Impl {
 void pin_torch_threads_here();
 /// The first line of a (torch) message.
 std::string first_line(const std::string& s);
+
+/// A model directory's files: model.pt written by `write_weights` (to a temporary name, then
+/// renamed) and card.json = `card` + format, kind, model_file and the sha256 of model.pt.
+void save_model_files(const fs::path& model_dir, const std::string& kind, const json& card,
+                      const std::function<void(const fs::path&)>& write_weights);
+/// MODEL_DIR/card.json, checked: present, of `kind`, with a config, and model.pt present with
+/// the card's sha256 (InputError naming the file otherwise).
+json read_model_card(const fs::path& model_dir, const std::string& kind);
+/// `read_weights`(MODEL_DIR/model.pt); a torch error becomes an InputError naming the file.
+void load_model_weights(const fs::path& model_dir, const std::string& config_name,
+                        const std::function<void(const fs::path&)>& read_weights);
 
 }  // namespace beyond

@@ -1,4 +1,6 @@
 // The goal network's teacher agent and the rollouts of one training round (train_goal_net.hpp).
+#include "teacher.hpp"
+
 #include <beyond/agents/modules.hpp>
 #include <beyond/agents/registry.hpp>
 #include <beyond/core/error.hpp>
@@ -166,18 +168,17 @@ bool sample_order(const GoalSample& a, const GoalSample& b) {
 
 }  // namespace
 
-RoundSamples roll_goal_samples(const GoalNetTrainOptions& o, const GoalNetConfig& config,
-                               const GoalNet* learner, double beta, const fs::path& run_dir,
-                               uint64_t seed) {
-  SampleSink sink;
+TeacherRun run_teacher(const GoalNetTrainOptions& o, const fs::path& run_dir, uint64_t seed,
+                       const std::string& source, const std::string& description,
+                       const std::function<std::unique_ptr<Agent>()>& make) {
   EvalOptions eo;
   eo.episodes = o.episodes;
   eo.scenes_dir = o.scenes_dir;
   eo.out_dir = run_dir;
   eo.pipeline.agent = "oracle";
   eo.pipeline.privileged = true;
-  eo.pipeline.source = "goal-net-teacher";
-  eo.pipeline.description = "goal-net teacher, beta " + std::to_string(beta);
+  eo.pipeline.source = source;
+  eo.pipeline.description = description;
   eo.sensor = o.sensor;
   eo.agent = o.agent;
   eo.cache_dir = o.cache_dir;
@@ -186,19 +187,32 @@ RoundSamples roll_goal_samples(const GoalNetTrainOptions& o, const GoalNetConfig
   eo.seed = seed;
   eo.progress = o.progress;
   eo.tool_version = o.tool_version;
-  eo.agent_factory = [&](const PipelinePreset&) -> std::unique_ptr<Agent> {
-    return std::make_unique<GoalTeacher>(config, learner, beta, o.record_every, sink);
-  };
+  eo.agent_factory = [&](const PipelinePreset&) { return make(); };
   fs::remove_all(run_dir);
   const EvalSummary summary = run_eval(eo);
+  TeacherRun out;
+  out.episodes = summary.ran;
+  for (const SummaryRow& r : summary.rows)
+    if (r.bin == "all" && r.category == "all") out.success = r.success;
+  return out;
+}
+
+RoundSamples roll_goal_samples(const GoalNetTrainOptions& o, const GoalNetConfig& config,
+                               const GoalNet* learner, double beta, const fs::path& run_dir,
+                               uint64_t seed) {
+  SampleSink sink;
+  const TeacherRun run = run_teacher(
+      o, run_dir, seed, "goal-net-teacher", "goal-net teacher, beta " + std::to_string(beta),
+      [&]() -> std::unique_ptr<Agent> {
+        return std::make_unique<GoalTeacher>(config, learner, beta, o.record_every, sink);
+      });
   RoundSamples out;
   out.train = std::move(sink.train);
   out.val = std::move(sink.val);
   std::sort(out.train.begin(), out.train.end(), sample_order);
   std::sort(out.val.begin(), out.val.end(), sample_order);
-  out.episodes = summary.ran;
-  for (const SummaryRow& r : summary.rows)
-    if (r.bin == "all" && r.category == "all") out.success = r.success;
+  out.episodes = run.episodes;
+  out.success = run.success;
   return out;
 }
 

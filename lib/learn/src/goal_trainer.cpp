@@ -1,10 +1,12 @@
 // `beyond train goal-net` (train_goal_net.hpp): rounds of teacher rollouts, the optimiser loop,
 // validation, checkpoints, resume, the log, the curve and the card.
 #include "goal_net_module.hpp"
+#include "train_util.hpp"
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
 #include <beyond/core/rng.hpp>
+#include <beyond/learn/potential_net.hpp>
 #include <beyond/learn/train_goal_net.hpp>
 #include <beyond/report/plots.hpp>
 
@@ -62,94 +64,6 @@ std::unique_ptr<torch::optim::Optimizer> make_optimizer(GoalNetModule& net, cons
   if (c.optimizer == "sgd")
     return std::make_unique<torch::optim::SGD>(net->parameters(), torch::optim::SGDOptions(lr));
   return std::make_unique<torch::optim::Adam>(net->parameters(), torch::optim::AdamOptions(lr));
-}
-
-struct Checkpoint {
-  fs::path dir;
-  fs::path state() const { return dir / "state.json"; }
-};
-
-void save_checkpoint(const Checkpoint& ck, GoalNetModule& net, torch::optim::Optimizer& opt,
-                     int step) {
-  fs::create_directories(ck.dir);
-  const fs::path w = ck.dir / ("model." + std::to_string(step) + ".pt");
-  const fs::path o = ck.dir / ("optim." + std::to_string(step) + ".pt");
-  torch::save(net, w.string());
-  torch::serialize::OutputArchive archive;
-  opt.save(archive);
-  archive.save_to(o.string());
-  // The state names the files: it is replaced last (atomically), so a kill at any moment leaves
-  // a consistent checkpoint.
-  json prev;
-  if (fs::exists(ck.state())) prev = read_json(ck.state());
-  write_json(
-      ck.state(),
-      json{{"step", step}, {"model", w.filename().string()}, {"optimizer", o.filename().string()}});
-  if (prev.is_object() && prev.contains("model")) {
-    if (prev["model"] != w.filename().string())
-      fs::remove(ck.dir / prev["model"].get<std::string>());
-    if (prev["optimizer"] != o.filename().string())
-      fs::remove(ck.dir / prev["optimizer"].get<std::string>());
-  }
-}
-
-int load_checkpoint(const Checkpoint& ck, GoalNetModule& net, torch::optim::Optimizer& opt) {
-  const json st = read_json(ck.state());
-  try {
-    torch::load(net, (ck.dir / st.at("model").get<std::string>()).string());
-    torch::serialize::InputArchive archive;
-    archive.load_from((ck.dir / st.at("optimizer").get<std::string>()).string());
-    opt.load(archive);
-    return st.at("step").get<int>();
-  } catch (const std::exception& e) {
-    throw InputError(ck.state().string(), "",
-                     std::string("cannot resume from the checkpoint: ") + first_line(e.what()));
-  }
-}
-
-void append_line(const fs::path& path, const json& j) {
-  std::ofstream f(path, std::ios::app);
-  f << j.dump() << "\n";
-  if (!f) throw Error(path.string() + ": cannot append to the training log");
-}
-
-/// The log's lines up to (and including) `step`: a resumed run drops lines written after the
-/// checkpoint it resumes from, so the log reads as an uninterrupted run.
-void truncate_log(const fs::path& path, int step) {
-  if (!fs::exists(path)) return;
-  std::ifstream f(path);
-  std::string line, kept;
-  while (std::getline(f, line)) {
-    try {
-      const json j = json::parse(line);
-      if (j.value("step", 0) <= step) kept += line + "\n";
-    } catch (const json::exception&) {
-      break;  // a half line from a kill
-    }
-  }
-  write_file_atomic(path, kept);
-}
-
-void plot_log(const fs::path& log, const fs::path& stem) {
-  if (!gnuplot_available()) {
-    log_warn("gnuplot not found: no loss curve drawn (" + stem.string() + ".png)");
-    return;
-  }
-  LineChart c;
-  c.title = "goal-net training";
-  c.xlabel = "step";
-  c.ylabel = "MSE (normalised map coordinates)";
-  LineSeries train{"train loss", {}, {}}, val{"validation loss", {}, {}};
-  std::ifstream f(log);
-  std::string line;
-  while (std::getline(f, line)) {
-    const json j = json::parse(line);
-    c.x_labels.push_back(std::to_string(j.value("step", 0)));
-    train.y.push_back(j.value("loss", std::nan("")));
-    val.y.push_back(j.contains("val_loss") ? j["val_loss"].get<double>() : std::nan(""));
-  }
-  c.series = {train, val};
-  if (!c.x_labels.empty()) plot_lines(c, stem);
 }
 
 }  // namespace
@@ -224,38 +138,14 @@ json round_samples(const GoalNetTrainOptions& o, const GoalNetConfig& config, Go
   return rinfo;
 }
 
-json model_card(const GoalNetTrainOptions& o, const GoalNetTrainResult& res, const json& rounds) {
-  return json{{"trained_by", "beyond train goal-net " + o.tool_version},
-              {"data",
-               {{"episodes", o.episodes.string()},
-                {"scenes_dir", o.scenes_dir.string()},
-                {"train_samples", res.train_samples},
-                {"val_samples", res.val_samples},
-                {"record_every", o.record_every},
-                {"max_episodes", o.max_episodes},
-                {"augment", o.augment ? "the 8 symmetries of the square map" : "none"},
-                {"rounds", rounds}}},
-              {"steps", res.steps},
-              {"seed", o.seed},
-              {"threads", o.threads},
-              {"wall_seconds_this_run", res.seconds},
-              {"validation", {{"mse", res.val_loss}, {"mean_goal_error_m", res.val_error_m}}},
-              {"sensor", to_json(o.sensor)},
-              {"body", o.agent.name}};
-}
-
 }  // namespace
 
 GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
+  if (o.config == "potential" || o.config == "tiny-potential") return train_potential_net(o);
   const auto t0 = std::chrono::steady_clock::now();
   const GoalNetConfig config = checked_config(o);
   const Checkpoint ck{o.out / "checkpoint"};
-  const bool resuming = o.resume && fs::exists(ck.state());
-  if (!o.resume && fs::exists(o.out) && !fs::is_empty(o.out))
-    throw UsageError(o.out.string() +
-                     " is not empty: pass --resume to continue that training, "
-                     "or choose another --out");
-  fs::create_directories(o.out);
+  const bool resuming = open_out_dir(o, ck);
   const fs::path log = o.out / "train_log.jsonl";
 
   at::set_num_threads(o.threads);
@@ -264,7 +154,7 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
   auto opt = make_optimizer(im.net, config, config.lr);
   int step = 0;
   if (resuming) {
-    step = load_checkpoint(ck, im.net, *opt);
+    step = load_checkpoint(ck, im.net.ptr(), *opt);
     truncate_log(log, step);
     log_info("resuming goal-net training at step " + std::to_string(step));
   } else {
@@ -273,11 +163,9 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
 
   std::vector<GoalSample> train, val;
   json rounds = json::array();
-  GoalNetTrainResult res;
-  double interval_loss = 0.0;
-  int interval_n = 0;
   Progress progress("train goal-net", static_cast<uint64_t>(o.steps));
   progress.add(static_cast<uint64_t>(step));
+  TrainLoop loop{o, ck, log, progress, t0};
   for (int r = 0; r < o.rounds; ++r) {
     const int end_r = static_cast<int>(static_cast<int64_t>(o.steps) * (r + 1) / o.rounds);
     const json rinfo = round_samples(o, config, gn, r, train, val);
@@ -285,50 +173,25 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
     if (train.empty()) throw Error("goal-net round " + std::to_string(r) + ": no samples");
     im.net->train();
     at::set_num_threads(o.threads);
-    for (; step < end_r; ++step) {
-      Rng rng(derive_seed(o.seed, static_cast<uint64_t>(step)));
+    const StepFn train_step = [&](Rng& rng) {
       std::vector<size_t> idx(static_cast<size_t>(config.batch));
       for (size_t& i : idx) i = rng.below(train.size());
       const Batch b = make_batch(train, idx, config, o.augment ? &rng : nullptr);
-      opt->zero_grad();
-      auto loss = torch::mse_loss(im.net->forward(b.map, b.yaw, b.cls), b.target);
-      loss.backward();
-      opt->step();
-      interval_loss += loss.item<double>();
-      ++interval_n;
-      const int done = step + 1;
-      progress.add(1, "loss " + std::to_string(interval_loss / interval_n));
-      const bool log_now = done % o.log_every == 0 || done == end_r;
-      if (log_now) {
-        json line{{"step", done},
-                  {"round", r},
-                  {"loss", interval_loss / interval_n},
-                  {"seconds",
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
-        res.loss = interval_loss / interval_n;
-        if (done % o.val_every == 0 || done == o.steps) {
-          const auto [vl, ve] = evaluate_goal_net(gn, val);
-          im.net->train();
-          line["val_loss"] = vl;
-          line["val_error_m"] = ve;
-        }
-        append_line(log, line);
-        interval_loss = 0.0;
-        interval_n = 0;
-      }
-      if (done % o.checkpoint_every == 0 || done == end_r) save_checkpoint(ck, im.net, *opt, done);
-    }
+      return torch::mse_loss(im.net->forward(b.map, b.yaw, b.cls), b.target);
+    };
+    const ValFn validate = [&] {
+      const auto v = evaluate_goal_net(gn, val);
+      im.net->train();
+      return v;
+    };
+    run_steps(loop, step, end_r, r, train_step, validate, im.net.ptr(), *opt);
   }
   progress.finish();
-  const auto [vl, ve] = evaluate_goal_net(gn, val);
-  res.steps = step;
-  res.train_samples = train.size();
-  res.val_samples = val.size();
-  res.val_loss = vl;
-  res.val_error_m = ve;
-  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  gn.save(o.out, model_card(o, res, rounds));
-  plot_log(log, o.out / "loss");
+  const GoalNetTrainResult res =
+      finish_training(loop, step, train.size(), val.size(), evaluate_goal_net(gn, val));
+  gn.save(o.out, model_card(o, res, rounds, json::object(),
+                            {{"mse", res.val_loss}, {"mean_goal_error_m", res.val_error_m}}));
+  plot_log(log, o.out / "loss", "goal-net training", "MSE (normalised map coordinates)");
   return res;
 }
 

@@ -26,6 +26,7 @@
 /// Every draw comes from the episode seed given to reset() (one Rng per module, derived with a
 /// label), so a run is reproducible.
 #include <beyond/agents/roles.hpp>
+#include <beyond/core/params.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/mapping/projection.hpp>
 
@@ -169,6 +170,24 @@ struct NearestTargetConfig {
   bool keep_plan = true;
 };
 const ParamTable<NearestTargetConfig>& nearest_target_table();
+/// nearest-target's rows but "frontier" (the cell selection rows), for the table of a selector
+/// whose config derives from NearestTargetConfig (lib/learn's "potential").
+template <class C>
+ParamTable<C>& add_target_rows(ParamTable<C>& t) {
+  return t
+      .integer("min_frontier_size", &C::min_frontier_size, 1, 1000, "cells",
+               "smallest frontier cluster considered")
+      .number("approach_distance", &C::approach_distance, 0.05, 1.5, "m",
+              "approach points lie within this of a target cell")
+      .number("goal_clearance", &C::goal_clearance, 0, 1, "m",
+              "predicted cells keep this from mapped obstacles")
+      .optional_number("stop_distance", &C::stop_distance, 0, 2, "m",
+                       "STOP within this map distance of a target cell (null: never; the "
+                       "navigation decides)",
+                       /*lo_open=*/true)
+      .boolean("keep_plan", &C::keep_plan,
+               "keep the approach cell and its path while valid (false: replan every step)");
+}
 
 class NearestTargetSelector : public GoalSelector {
  public:
@@ -180,12 +199,17 @@ class NearestTargetSelector : public GoalSelector {
   double clearance() const override { return config_.goal_clearance; }
   GoalChoice select(StepContext& ctx) override;
 
+ protected:
+  /// The exploration goal while no target is seen: the nearest (or largest) frontier cluster's
+  /// cell. Derived selectors choose the frontier cell otherwise (lib/learn's "potential");
+  /// the STOP rule and the approach stay these.
+  virtual void frontier(StepContext& ctx, GoalChoice& out);
+  NearestTargetConfig config_;
+
  private:
   bool stop_rule(StepContext& ctx) const;
   bool approach(StepContext& ctx, GoalChoice& out);
   bool keep_approach(StepContext& ctx, const std::vector<Cell>& sorted_targets, int rad);
-  void frontier(StepContext& ctx, GoalChoice& out);
-  NearestTargetConfig config_;
   Grid<uint8_t> wanted_;            ///< approach or eligible frontier cells of this step (reused)
   std::vector<Cell> seen_targets_;  ///< target cells of the last approach, sorted
   std::vector<Cell> eligible_;      ///< eligible frontier cells of the last frontier step, sorted
@@ -196,6 +220,10 @@ class NearestTargetSelector : public GoalSelector {
 struct FollowerConfig {
   int depth = 3;            ///< actions searched ahead
   double inflation = 0.18;  ///< inflation of the planning grid the goal selector uses (m)
+  /// A non-navigable or unreachable goal: "stop" (the thesis' early STOP) or "nearest-navigable"
+  /// (ours: head for the navigable, reachable point nearest to it within 1 m; when there is none,
+  /// turn and let the selector choose again).
+  std::string non_navigable = "stop";
 };
 const ParamTable<FollowerConfig>& follower_table();
 
