@@ -117,7 +117,8 @@ static J parse_json(const fs::path& path) {
   const std::string text = read_maybe_gz(path);
   try {
     return J::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double (1e999).
     throw InputError(path.string(), "", std::string("invalid JSON (") + e.what() + ")");
   }
 }

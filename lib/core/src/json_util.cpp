@@ -62,6 +62,11 @@ Eigen::Vector3d JsonField::as_vec3() const {
     if (!e.is_number()) fail("coordinate " + std::to_string(i) + " is not a finite number");
     v[i] = e.get<double>();
     if (!std::isfinite(v[i])) fail("coordinate " + std::to_string(i) + " is not a finite number");
+    // A coordinate beyond 1000 km is a corrupt file, not a building (and would overflow the
+    // geometry downstream).
+    if (std::abs(v[i]) > kMaxCoordinate)
+      fail("coordinate " + std::to_string(i) + " is " + json(v[i]).dump() +
+           ", out of range (expected |value| <= 1e6 m)");
   }
   return v;
 }

@@ -32,7 +32,9 @@ class JsonField {
   double as_double() const;  ///< finite numbers only: NaN/inf are errors
   int64_t as_int() const;
   bool as_bool() const;
-  Eigen::Vector3d as_vec3() const;  ///< [x, y, z], finite
+  /// [x, y, z], finite, each |value| <= kMaxCoordinate (1e6 m: larger is a corrupt file).
+  Eigen::Vector3d as_vec3() const;
+  static constexpr double kMaxCoordinate = 1e6;
 
   template <class T>
   T get_or(const std::string& key, T fallback) const {
