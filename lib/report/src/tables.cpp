@@ -157,6 +157,7 @@ std::string to_csv(const TableDoc& d) {
       tt.add_row(cells);
     }
   }
+  if (tt.header.empty() && !d.empty_csv_header.empty()) tt.header = d.empty_csv_header;
   return tt.header.empty() ? std::string() : tt.csv();
 }
 
@@ -411,6 +412,8 @@ TableDoc decay_tables(const Aggregate& a) {
       }
     if (!t.rows.empty()) d.tables.push_back(std::move(t));
   }
+  d.empty_csv_header = {"pipeline",   "scene",          "from",     "to",     "success_from",
+                        "success_to", "success_factor", "spl_from", "spl_to", "spl_factor"};
   return d;
 }
 

@@ -43,12 +43,16 @@ struct TableDoc {
   std::string title;  ///< e.g. "Per-scene summary (thesis Tables 6.6-6.9)"
   std::string note;   ///< a paragraph under the title (method notes)
   std::vector<Table> tables;
+  /// The CSV columns when there is no table (e.g. no two consecutive sets to decay between): the
+  /// CSV is then this header alone rather than an empty file.
+  std::vector<std::string> empty_csv_header;
 };
 
 std::string to_markdown(const TableDoc& d);
 /// One section's table alone (no heading).
 std::string to_markdown(const Table& t);
-/// One flat CSV: context columns then the table columns (every section must share a header).
+/// One flat CSV: context columns then the table columns (every section must share a header);
+/// with no table, the empty_csv_header line (or nothing when that is empty).
 std::string to_csv(const TableDoc& d);
 /// {"title", "note", "rows": [{context..., key: value...}]}
 ordered_json to_json(const TableDoc& d);
