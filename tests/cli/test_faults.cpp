@@ -205,3 +205,33 @@ TEST(Faults, GenEpisodesAndReportKilledAnywhereLeaveNoHalfFileUnderAFinalName) {
                  rep, 10, 1500, rng);
   fs::remove_all(work);
 }
+
+TEST(Faults, AFullDiskIsAOneLineErrorAndTheRunResumes) {
+  const fs::path work = cli_work("beyond_faults_disk");
+  ASSERT_TRUE(make_small_episode_set(work));
+  auto args = [&](const fs::path& out) {
+    return "-q eval --episodes " + (work / "episodes/set0").string() +
+           " --pipeline random --threads 2 --seed 1 --record trajectories --out " + out.string() +
+           " --scenes-dir " + (work / "datasets").string() + " --cache " +
+           (work / "cache").string();
+  };
+  const fs::path full = work / "full", cut = work / "cut";
+  ASSERT_EQ(run_beyond(args(full), work).rc, 0);
+  // A file-size limit of 4 KiB stands for the full disk: the writes past it fail (EFBIG).
+  const std::string cmd = "ulimit -f 8; trap '' XFSZ; exec " + std::string(BEYOND_BIN) + " " +
+                          args(cut) + " >" + (work / "out").string() + " 2>" +
+                          (work / "err").string();
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const std::string err = read_file(work / "err");
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("results.jsonl"), std::string::npos) << err;
+  EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+  const size_t kept = result_lines(cut).size();  // the whole lines before the limit
+  EXPECT_GT(kept, 0u);
+  EXPECT_LT(kept, result_lines(full).size());
+  ASSERT_EQ(run_beyond(args(cut) + " --resume", work).rc, 0);
+  EXPECT_EQ(result_lines(cut), result_lines(full));
+  fs::remove_all(work);
+}

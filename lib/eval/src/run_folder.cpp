@@ -5,6 +5,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+
 namespace beyond {
 
 namespace {
@@ -104,13 +107,22 @@ void ResultStore::append(ResultRecord r) {
   std::lock_guard<std::mutex> lock(mutex_);
   out_ << line << "\n";
   out_.flush();
+  // Stop at the first failed write (a full disk, a file-size limit): the episodes after it would
+  // be computed for nothing. The lines written so far stay, and --resume continues from them.
+  if (!out_) fail_write(errno);
   keys_.insert(r.key());
   records_.push_back(std::move(r));
 }
 
 void ResultStore::finish() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!out_) throw Error("writing " + file_.string() + " failed");
+  if (!out_) fail_write(errno);
+}
+
+void ResultStore::fail_write(int err) const {
+  throw Error("writing " + file_.string() + " failed" +
+              (err != 0 ? " (" + std::string(std::strerror(err)) + ")" : std::string()) +
+              "; the results written so far are kept: free space, then run again with --resume");
 }
 
 std::unique_ptr<ResultStore> open_run_folder(const EvalOptions& o, const json& fingerprint,

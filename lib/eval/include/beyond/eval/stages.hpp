@@ -63,7 +63,8 @@ class ResultStore {
   /// True when the file holds a line of `episode`.
   bool has(const Episode& episode) const;
   /// Writes r's line and flushes it; keeps r in records() without its trajectory (which stays on
-  /// disk only). Thread-safe.
+  /// disk only). Thread-safe. @throws Error at once when the write failed (a full disk): the
+  /// lines written before stay, for --resume.
   void append(ResultRecord r);
   /// The records so far, without trajectories. Not while another thread appends.
   const std::vector<ResultRecord>& records() const { return records_; }
@@ -71,6 +72,7 @@ class ResultStore {
   void finish();
 
  private:
+  [[noreturn]] void fail_write(int err) const;
   fs::path file_;
   std::ofstream out_;
   std::mutex mutex_;
