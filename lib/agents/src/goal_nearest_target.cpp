@@ -125,12 +125,8 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
   const Cell me = g.cell_of(ctx.pose.x, ctx.pose.z);
   // Frontiers, 0.8 m away at least (nearer ones are the edge of the agent's unseen footprint).
   const auto clusters = occ.frontier_clusters(config_.min_frontier_size);
-  const double min_cells = 0.8 / g.resolution;
   const bool largest = config_.frontier == "largest";
-  auto eligible_cell = [&](const Cell& c, const Cell& l) {
-    return grid.from_agent().inside(l) && !grid.clear()[l] &&
-           std::hypot(c.row - me.row, c.col - me.col) >= min_cells;
-  };
+  auto eligible_cell = [&](const Cell& c) { return eligible_frontier_cell(grid, g, me, c); };
   // The agent's field only as far as needed. "nearest" wants the smallest distance to an
   // eligible cell: settling up to the nearest one and its ties gives every value the choice
   // below reads exactly (farther cells read unreachable and cannot win). "largest" may pick a
@@ -143,7 +139,7 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
     for (const auto& cl : clusters)
       for (const Cell& c : cl.cells) {
         const Cell l = grid.local(c);
-        if (!eligible_cell(c, l)) continue;
+        if (!eligible_cell(c)) continue;
         wanted_[l] = 1;
         sorted_.push_back(c);
       }
@@ -157,8 +153,7 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
     if (keep) {
       for (const auto& cl : clusters)
         if (std::binary_search(cl.cells.begin(), cl.cells.end(), *kept, cell_less)) {
-          for (const Cell& c : cl.cells)
-            if (eligible_cell(c, grid.local(c))) out.cells.push_back(c);
+          append_eligible(grid, g, me, cl.cells, out.cells);
           break;
         }
       out.point = kept;
@@ -172,10 +167,9 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
     float nd = kUnreachable;
     std::vector<Cell> eligible;
     for (const Cell& c : cl.cells) {
-      const Cell l = grid.local(c);
-      if (!eligible_cell(c, l)) continue;
+      if (!eligible_cell(c)) continue;
       eligible.push_back(c);
-      const float d = grid.from_agent()[l];
+      const float d = grid.from_agent()[grid.local(c)];
       if (d < nd) {
         nd = d;
         nearest = c;
@@ -192,6 +186,20 @@ void NearestTargetSelector::frontier(StepContext& ctx, GoalChoice& out) {
   }
   // Kept for the next steps (and the planner's path this step).
   if (!largest && config_.keep_plan && out.point) grid.path_from_agent(grid.local(*out.point));
+}
+
+bool NearestTargetSelector::eligible_frontier_cell(const PlanningGrid& grid, const GridGeometry& g,
+                                                   const Cell& me, const Cell& c) {
+  const Cell l = grid.local(c);
+  return grid.from_agent().inside(l) && !grid.clear()[l] &&
+         std::hypot(c.row - me.row, c.col - me.col) >= 0.8 / g.resolution;
+}
+
+void NearestTargetSelector::append_eligible(const PlanningGrid& grid, const GridGeometry& g,
+                                            const Cell& me, const std::vector<Cell>& cells,
+                                            std::vector<Cell>& out) {
+  for (const Cell& c : cells)
+    if (eligible_frontier_cell(grid, g, me, c)) out.push_back(c);
 }
 
 GoalChoice NearestTargetSelector::select(StepContext& ctx) {

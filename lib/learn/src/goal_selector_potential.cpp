@@ -71,20 +71,15 @@ class PotentialSelector : public NearestTargetSelector {
     const Cell me = g.cell_of(ctx.pose.x, ctx.pose.z);
     const int t = ctx.obs->step;
     const auto clusters = occ.frontier_clusters(config_.min_frontier_size);
-    const double min_cells = 0.8 / g.resolution;
-    auto eligible_cell = [&](const Cell& c, const Cell& l) {
-      return grid.from_agent().inside(l) && !grid.clear()[l] &&
-             std::hypot(c.row - me.row, c.col - me.col) >= min_cells;
-    };
+    auto eligible_cell = [&](const Cell& c) { return eligible_frontier_cell(grid, g, me, c); };
     const bool predict_now = !predicted_at_ || t - *predicted_at_ >= pc_.every;
     if (predict_now) predict(ctx);
     // Between predictions, the kept goal while it is an eligible frontier cell on a valid path.
     const auto kept = config_.keep_plan && !predict_now ? grid.kept_goal() : std::nullopt;
-    if (kept && eligible_cell(*kept, grid.local(*kept))) {
+    if (kept && eligible_cell(*kept)) {
       for (const auto& cl : clusters)
         if (std::binary_search(cl.cells.begin(), cl.cells.end(), *kept, cell_before)) {
-          for (const Cell& c : cl.cells)
-            if (eligible_cell(c, grid.local(c))) out.cells.push_back(c);
+          append_eligible(grid, g, me, cl.cells, out.cells);
           out.point = kept;
           return;
         }
@@ -96,9 +91,8 @@ class PotentialSelector : public NearestTargetSelector {
     const std::vector<Cell>* best_cluster = nullptr;
     for (const auto& cl : clusters)
       for (const Cell& c : cl.cells) {
-        const Cell l = grid.local(c);
-        if (!eligible_cell(c, l)) continue;
-        const float d = grid.from_agent()[l];
+        if (!eligible_cell(c)) continue;
+        const float d = grid.from_agent()[grid.local(c)];
         if (!std::isfinite(d) || d >= kUnreachable) continue;
         const double p =
             potential_.empty()
@@ -112,8 +106,7 @@ class PotentialSelector : public NearestTargetSelector {
         }
       }
     if (!out.point) return;
-    for (const Cell& c : *best_cluster)
-      if (eligible_cell(c, grid.local(c))) out.cells.push_back(c);
+    append_eligible(grid, g, me, *best_cluster, out.cells);
     if (config_.keep_plan) grid.path_from_agent(grid.local(*out.point));
   }
 

@@ -204,6 +204,13 @@ class NearestTargetSelector : public GoalSelector {
   /// cell. Derived selectors choose the frontier cell otherwise (lib/learn's "potential");
   /// the STOP rule and the approach stay these.
   virtual void frontier(StepContext& ctx, GoalChoice& out);
+  /// A frontier cell the exploration may aim at: inside the planning grid, off the clearance and
+  /// at least 0.8 m from the agent's cell `me` (nearer ones are the edge of its unseen footprint).
+  static bool eligible_frontier_cell(const PlanningGrid& grid, const GridGeometry& g,
+                                     const Cell& me, const Cell& c);
+  /// Appends the eligible cells of `cells` (a frontier cluster) to `out`.
+  static void append_eligible(const PlanningGrid& grid, const GridGeometry& g, const Cell& me,
+                              const std::vector<Cell>& cells, std::vector<Cell>& out);
   NearestTargetConfig config_;
 
  private:
