@@ -17,8 +17,35 @@ option(BEYOND_BUILD_BENCH "Build the benchmarks" ON)
 # default where the target has FMA, which changes float results).
 add_compile_options(-ffp-contract=off)
 
+# Sanitized and fuzzing builds (`make sanitize`, `make tsan`, `make fuzz`; see the Makefile): every
+# target of the tree, tests included, is compiled and linked with the sanitizers named here, and
+# any finding aborts (-fno-sanitize-recover), so a sanitizer report fails its test.
+set(BEYOND_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined or thread")
+option(BEYOND_FUZZ "Instrument every module for libFuzzer and build tests/fuzz (clang)" OFF)
+if(BEYOND_SANITIZE)
+  add_compile_options(-fsanitize=${BEYOND_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${BEYOND_SANITIZE})
+  # Our own assert()s stay on (no NDEBUG) but CGAL's internal checks stay off, as in the Release
+  # build: Surface_mesh_shortest_path asserts !node->is_null_face() for sources at border
+  # vertices, a check CGAL's own release code does not need (CGAL issue #8499); the geodesic
+  # results are checked against an independent solver in tests/nav instead. See beyond_cgal().
+  set(BEYOND_CGAL_DEFINITIONS CGAL_NDEBUG)
+endif()
+if(BEYOND_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BEYOND_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Warnings apply to our own targets only (see beyond_module below).
-set(BEYOND_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+set(BEYOND_WARNINGS -Wall -Wextra -Wpedantic -Wnon-virtual-dtor)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND BEYOND_WARNINGS -Wshadow=local)
+else()
+  list(APPEND BEYOND_WARNINGS -Wshadow-uncaptured-local)
+endif()
 if(BEYOND_WERROR)
   list(APPEND BEYOND_WARNINGS -Werror)
 endif()
@@ -73,6 +100,12 @@ function(beyond_module name)
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
+# beyond_cgal(<target>): links CGAL, with the build's CGAL definitions (see BEYOND_SANITIZE).
+function(beyond_cgal target)
+  target_link_libraries(${target} PUBLIC CGAL::CGAL)
+  target_compile_definitions(${target} PRIVATE ${BEYOND_CGAL_DEFINITIONS})
+endfunction()
+
 add_subdirectory(lib)
 add_subdirectory(cli)
 
@@ -92,6 +125,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/beyondConfig.cmake
 if(BEYOND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(BEYOND_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(BEYOND_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

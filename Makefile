@@ -14,7 +14,7 @@ DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-de
             libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev \
             python3 python3-numpy libtorch-dev libopenblas0-openmp libssl-dev
 
-.PHONY: all deps build test test-slurm demo models bench format clean install
+.PHONY: all deps deps-san build test test-slurm demo models bench format clean install sanitize tsan fuzz fuzz-build
 
 all: build
 
@@ -89,6 +89,56 @@ models: build
 	  --out models/potential --steps 2000 --rounds 1 --max-episodes 0 --record-every 2 \
 	  --threads 2 --seed 1 --batch 16 --val-every 250 --checkpoint-every 100 $(RESUME)
 
+# Sanitized and fuzzing builds, with clang (issue 18), each in a tree of its own:
+#  - `make sanitize`: every target under ASan + UBSan (any finding aborts, so it fails its test)
+#    and with libFuzzer's coverage; runs the whole suite except SAN_SKIP, and each fuzz target
+#    once over its corpus. Left out, to keep CI within its time: ci_gate (it re-runs the golden
+#    tests' pipelines on more episodes), package_consumer (it builds a consumer outside the tree)
+#    and the exact-geodesic check against an independent solver on the demo houses (4.5 minutes
+#    under ASan; the same CGAL code runs in the other geodesic and generation tests).
+#  - `make tsan`: the eval, episode-generation and report suites under TSan.
+#  - `make fuzz FUZZ_SECONDS=N`: each fuzz target (tests/fuzz) for N seconds, FUZZ_JOBS at a time,
+#    from its checked-in corpus; a crash fails it and names the input (tests/fuzz/run.sh).
+SAN_BUILD    ?= build-san
+TSAN_BUILD   ?= build-tsan
+SAN_SKIP     ?= ci_gate|package_consumer|DemoHouses.ExactGeodesicMatchesAnIndependentFlatFloorSolver
+FUZZ_SECONDS ?= 60
+FUZZ_JOBS    ?= $(JOBS)
+SAN_CMAKE := -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+             "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
+             "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DBEYOND_BUILD_BENCH=OFF
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:exitcode=86:strict_string_checks=1:detect_stack_use_after_return=1 \
+           UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86 \
+           LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp
+TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:exitcode=86:second_deadlock_stack=1:suppressions=$(CURDIR)/tests/sanitizers/tsan.supp
+
+deps-san: deps
+	@dpkg-query -W -f='$${Status}\n' clang 2>/dev/null | grep -q '^install ok installed' || { \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; echo "installing: clang"; \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends clang llvm >/dev/null; }
+
+$(SAN_BUILD)/CMakeCache.txt:
+	cmake -S . -B $(SAN_BUILD) $(SAN_CMAKE) -DBEYOND_SANITIZE=address,undefined -DBEYOND_FUZZ=ON
+
+$(TSAN_BUILD)/CMakeCache.txt:
+	cmake -S . -B $(TSAN_BUILD) $(SAN_CMAKE) -DBEYOND_SANITIZE=thread
+
+sanitize: deps-san $(SAN_BUILD)/CMakeCache.txt
+	cmake --build $(SAN_BUILD) -j $(JOBS)
+	cd $(SAN_BUILD) && $(SAN_ENV) ctest --output-on-failure -j $(JOBS) -E '^($(SAN_SKIP))$$'
+
+tsan: deps-san $(TSAN_BUILD)/CMakeCache.txt
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target test_eval test_episodes test_report
+	cd $(TSAN_BUILD) && $(TSAN_ENV) ctest --output-on-failure -j $(JOBS) -L '^(eval|episodes|report)$$'
+
+FUZZ_TARGETS := $(shell cat tests/fuzz/targets.txt)
+fuzz-build: deps-san $(SAN_BUILD)/CMakeCache.txt
+	cmake --build $(SAN_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+
+fuzz: fuzz-build
+	$(SAN_ENV) bash tests/fuzz/run.sh $(SAN_BUILD) $(FUZZ_SECONDS) $(FUZZ_JOBS) $(FUZZ_TARGETS)
+
 # The C++ package (headers, static libraries, lib/cmake/beyond, the beyond binary) under PREFIX.
 PREFIX ?= /usr/local
 install: build
@@ -101,4 +151,4 @@ format:
 	@find cli lib tests bench -name '*.cpp' -o -name '*.hpp' | xargs -r clang-format -i
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SAN_BUILD) $(TSAN_BUILD)

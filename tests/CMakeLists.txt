@@ -23,7 +23,8 @@ foreach(module core scene nav render task episodes mapping agents learn eval rep
     endforeach()
     target_link_libraries(test_${module} PRIVATE GTest::gtest GTest::gtest_main)
     add_dependencies(test_${module} beyond)
-    gtest_discover_tests(test_${module} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(test_${module} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${module})
   endif()
 endforeach()
 

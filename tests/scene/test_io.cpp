@@ -269,6 +269,16 @@ TEST(SaveScene, FailedSaveLeavesNoFile) {
   Scene s3 = sample_scene();
   s3.doors[0].width = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(save_scene(s3, dir), Error);
+  // A name that is not UTF-8 (found by tests/fuzz/glb_roundtrip: the sidecar's JSON writer
+  // threw a library error, exit 3 with no file name) is bad input naming the field.
+  Scene s4 = sample_scene();
+  s4.objects[1].category = "cha\xA8ir";
+  try {
+    save_scene(s4, dir);
+    ADD_FAILURE() << "saved a category that is not UTF-8";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "objects[1].category");
+  }
   EXPECT_TRUE(fs::is_empty(dir));
 
   // The target folder is a file: nothing is created at the target names.

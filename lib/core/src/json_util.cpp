@@ -71,4 +71,13 @@ Eigen::Vector3d JsonField::as_vec3() const {
   return v;
 }
 
+bool is_valid_utf8(const std::string& s) {
+  try {
+    (void)json(s).dump();
+    return true;
+  } catch (const json::type_error&) {
+    return false;
+  }
+}
+
 }  // namespace beyond

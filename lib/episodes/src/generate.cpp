@@ -1,5 +1,6 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
+#include <beyond/core/parallel.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/table.hpp>
 #include <beyond/episodes/generate.hpp>
@@ -13,7 +14,6 @@
 #include "sampling.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -264,7 +264,7 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
     }
     std::vector<ObjectViewPoints> vps(goal_objects.size());
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, goal_objects.size()), [&](const auto& r) {
+      beyond::parallel_for(tbb::blocked_range<size_t>(0, goal_objects.size()), [&](const auto& r) {
         const NavQuery q = navmesh.make_query();
         for (size_t i = r.begin(); i != r.end(); ++i)
           vps[i] = compute_view_points(scene, *goal_objects[i], navmesh, q, rays, spec.view_points,
@@ -360,7 +360,7 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
         if (cell.note.empty()) {
           const std::string label = scene.id + "|" + bin.name + "|" + cg.name + "|";
           arena.execute([&] {
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, slots.size()), [&](const auto& r) {
+            beyond::parallel_for(tbb::blocked_range<size_t>(0, slots.size()), [&](const auto& r) {
               std::optional<NavQuery> q;
               if (opt.method == DistanceMethod::kDetourPerQuery) q.emplace(navmesh.make_query());
               for (size_t k = r.begin(); k != r.end(); ++k) {

@@ -2,6 +2,7 @@
 // episodes per goal point (see generate_pointnav_sets in generate.hpp).
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
+#include <beyond/core/parallel.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/episodes/generate.hpp>
 #include <beyond/nav/agent.hpp>
@@ -11,7 +12,6 @@
 #include <beyond/task/habitat_io.hpp>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -118,7 +118,7 @@ GeneratedSets generate_pointnav_sets(const std::vector<fs::path>& scene_paths,
       } else {
         const std::string label = "pointnav|" + gs.scene.id + "|" + bin.name + "|";
         arena.execute([&] {
-          tbb::parallel_for(tbb::blocked_range<size_t>(0, groups, 1), [&](const auto& r) {
+          beyond::parallel_for(tbb::blocked_range<size_t>(0, groups, 1), [&](const auto& r) {
             std::optional<NavQuery> q;
             if (opt.method == DistanceMethod::kDetourPerQuery) q.emplace(gs.navmesh.make_query());
             for (size_t g = r.begin(); g != r.end(); ++g) {

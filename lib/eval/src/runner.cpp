@@ -1,5 +1,6 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
+#include <beyond/core/parallel.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/table.hpp>
 #include <beyond/eval/runner.hpp>
@@ -8,7 +9,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -118,7 +118,7 @@ void run_scene(SceneJob& job, const EpisodeDataset& dataset, const EvalContext& 
   arena.execute([&] {
     // Grain 1 with the simple partitioner: one episode per task, so both workers stay busy on
     // the scene's last few (long) episodes.
-    tbb::parallel_for(
+    beyond::parallel_for(
         tbb::blocked_range<size_t>(0, job.episodes.size(), 1),
         [&](const tbb::blocked_range<size_t>& range) {
           for (size_t i = range.begin(); i != range.end(); ++i) {

@@ -1,6 +1,7 @@
 #pragma once
 // Internal: the torch modules of the goal network (only lib/learn/src includes torch).
 #include <beyond/learn/goal_net.hpp>
+#include <beyond/learn/model_card.hpp>
 
 #include <torch/torch.h>
 
@@ -42,9 +43,6 @@ std::string first_line(const std::string& s);
 /// renamed) and card.json = `card` + format, kind, model_file and the sha256 of model.pt.
 void save_model_files(const fs::path& model_dir, const std::string& kind, const json& card,
                       const std::function<void(const fs::path&)>& write_weights);
-/// MODEL_DIR/card.json, checked: present, of `kind`, with a config, and model.pt present with
-/// the card's sha256 (InputError naming the file otherwise).
-json read_model_card(const fs::path& model_dir, const std::string& kind);
 /// `read_weights`(MODEL_DIR/model.pt); a torch error becomes an InputError naming the file.
 void load_model_weights(const fs::path& model_dir, const std::string& config_name,
                         const std::function<void(const fs::path&)>& read_weights);

@@ -1,5 +1,6 @@
 // GeodesicField: multi-source exact geodesics with CGAL's Surface_mesh_shortest_path.
 #include <beyond/core/error.hpp>
+#include <beyond/core/parallel.hpp>
 #include <beyond/nav/geodesic.hpp>
 
 #include <CGAL/Delaunay_triangulation_2.h>
@@ -10,7 +11,6 @@
 #include <CGAL/Surface_mesh_shortest_path.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -744,11 +744,11 @@ GeodesicResult GeodesicField::distance(const MeshLocation& loc) const {
 
 std::vector<GeodesicResult> GeodesicField::distances(const std::vector<Vec3f>& points) const {
   std::vector<GeodesicResult> out(points.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i)
-                        out[i] = distance(points[i]);
-                    });
+  beyond::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
+                       [&](const tbb::blocked_range<std::size_t>& r) {
+                         for (std::size_t i = r.begin(); i != r.end(); ++i)
+                           out[i] = distance(points[i]);
+                       });
   return out;
 }
 

@@ -1,4 +1,5 @@
 #include <beyond/core/error.hpp>
+#include <beyond/core/sanitize.hpp>
 #include <beyond/render/ray_scene.hpp>
 
 #include <embree3/rtcore.h>
@@ -225,9 +226,16 @@ RayScene::RayScene(const Scene& scene, const RaySceneOptions& options)
         throw InputError(scene.id, "triangle " + std::to_string(t), "vertex index out of range");
 
   Impl& m = *impl_;
-  m.device = rtcNewDevice(options.device_config.empty() ? nullptr : options.device_config.c_str());
+#ifdef BEYOND_TSAN
+  // Under TSan Embree builds its BVHs on the calling thread: its own TBB threads hand memory
+  // over inside libtbb and libembree, neither instrumented, which TSan reports as races.
+  const std::string config = options.device_config.empty() ? "threads=1" : options.device_config;
+#else
+  const std::string& config = options.device_config;
+#endif
+  m.device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!m.device)
-    throw Error(std::string("Embree: rtcNewDevice(\"") + options.device_config +
+    throw Error(std::string("Embree: rtcNewDevice(\"") + config +
                 "\") failed: " + error_name(rtcGetDeviceError(nullptr)));
   rtcSetDeviceErrorFunction(m.device, &Impl::on_error, &m);
 

@@ -1,9 +1,8 @@
 #include <beyond/core/error.hpp>
+#include <beyond/core/parallel.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/table.hpp>
 #include <beyond/report/aggregate.hpp>
-
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cctype>
@@ -283,7 +282,7 @@ Aggregate aggregate(const std::vector<EpisodeRecord>& records, const AggregateOp
   std::vector<std::pair<const GroupKey*, const std::vector<const EpisodeRecord*>*>> todo;
   for (const auto& [key, rs] : members) todo.emplace_back(&key, &rs);
   std::vector<Group> groups(todo.size());
-  tbb::parallel_for(size_t(0), todo.size(), [&](size_t i) {
+  beyond::parallel_for_each_index(size_t(0), todo.size(), [&](size_t i) {
     const GroupKey& key = *todo[i].first;
     Group& g = groups[i];
     g.key = key;

@@ -430,10 +430,37 @@ int opposite(int side) {
 
 // ---- shared groups ---------------------------------------------------------------------------
 
+/// A range to draw a size from.
+struct Span {
+  float lo, hi;
+};
+
+/// A shelf or a cabinet against a wall: width drawn from `w`, height from `h`, the height first
+/// (the order GCC gave these draws when they were the arguments of one call; C++ leaves that
+/// order unspecified, so they are drawn one per statement and the houses stay as they were).
+void wall_storage(RoomFurnisher& R, const std::string& category, Span w, Span h, float depth,
+                  const WallOpt& o = WallOpt{}) {
+  Rng& rng = R.rng();
+  const float height = frange(rng, h.lo, h.hi);
+  const float width = frange(rng, w.lo, w.hi);
+  R.on_wall(category == "shelf" ? shapes::shelf(rng, width, height, depth)
+                                : shapes::cabinet(rng, width, height, depth),
+            category, o);
+}
+
+/// The same with a depth drawn from `d`, before the height.
+void wall_storage(RoomFurnisher& R, const std::string& category, Span w, Span h, Span d,
+                  const WallOpt& o = WallOpt{}) {
+  const float depth = frange(R.rng(), d.lo, d.hi);
+  wall_storage(R, category, w, h, depth, o);
+}
+
 void place_picture(RoomFurnisher& R, float p, int tries = 8) {
   Rng& rng = R.rng();
   if (!rng.bernoulli(p)) return;
-  const Shape pic = shapes::picture(rng, frange(rng, 0.4f, 1.0f), frange(rng, 0.35f, 0.8f));
+  const float h = frange(rng, 0.35f, 0.8f);
+  const float w = frange(rng, 0.4f, 1.0f);
+  const Shape pic = shapes::picture(rng, w, h);
   WallOpt o;
   o.mounted = true;
   o.keepout = 0.f;
@@ -494,7 +521,9 @@ void dining_set(RoomFurnisher& R, float tw, float td, int k, bool ends, float sp
 
 void desk_set(RoomFurnisher& R, float p_lamp) {
   Rng& rng = R.rng();
-  const Shape desk = shapes::desk(rng, frange(rng, 1.0f, 1.6f), frange(rng, 0.55f, 0.75f));
+  const float h = frange(rng, 0.55f, 0.75f);
+  const float w = frange(rng, 1.0f, 1.6f);
+  const Shape desk = shapes::desk(rng, w, h);
   Pose dp;
   WallOpt o;
   if (!R.on_wall(desk, "desk", o, &dp)) return;
@@ -576,8 +605,9 @@ void bedroom(RoomFurnisher& R, bool walk_in) {
         const Shape t = shapes::tv(rng, std::min(dr.w - 0.1f, frange(rng, 0.7f, 1.0f)), true);
         R.near(dp, t, "tv", 0.f, -0.5f * dr.d + 0.5f * t.d + 0.04f, 0, dr.h, true, 0.f, group);
       } else if (rng.bernoulli(0.4)) {
-        const Shape m =
-            shapes::mirror(rng, std::min(dr.w, frange(rng, 0.5f, 0.9f)), frange(rng, 0.5f, 0.8f));
+        const float h = frange(rng, 0.5f, 0.8f);
+        const float w = frange(rng, 0.5f, 0.9f);
+        const Shape m = shapes::mirror(rng, std::min(dr.w, w), h);
         R.near(dp, m, "mirror", 0.f, -0.5f * dr.d - 0.01f + 0.5f * m.d, 0, dr.h + 0.15f, true, 0.f,
                group);
       }
@@ -637,12 +667,11 @@ void bathroom(RoomFurnisher& R) {
   if (rng.bernoulli(0.3)) {
     WallOpt s;
     s.keepout = 0.4f;
-    if (rng.bernoulli(0.5))
-      R.on_wall(shapes::shelf(rng, frange(rng, 0.4f, 0.6f), frange(rng, 1.2f, 1.8f), 0.3f), "shelf",
-                s);
-    else
-      R.on_wall(shapes::cabinet(rng, frange(rng, 0.4f, 0.6f), frange(rng, 0.8f, 1.6f), 0.35f),
-                "cabinet", s);
+    if (rng.bernoulli(0.5)) {
+      wall_storage(R, "shelf", {0.4f, 0.6f}, {1.2f, 1.8f}, 0.3f, s);
+    } else {
+      wall_storage(R, "cabinet", {0.4f, 0.6f}, {0.8f, 1.6f}, 0.35f, s);
+    }
   }
   if (rng.bernoulli(0.08))
     R.on_wall(shapes::washing_machine(rng, false), "washing machine", WallOpt{});
@@ -775,12 +804,12 @@ void dining_room(RoomFurnisher& R) {
   const float tw = std::max(1.0f, std::min(2.4f, L - frange(rng, 2.0f, 2.4f)));
   const float td = std::max(0.8f, std::min(1.05f, S - 2.1f));
   dining_set(R, tw, td, R.width() >= R.depth() ? 0 : 1, tw >= 1.4f, 0.3f);
-  if (rng.bernoulli(0.6))
-    R.on_wall(shapes::cabinet(rng, frange(rng, 1.2f, 1.8f), frange(rng, 0.8f, 0.95f), 0.45f),
-              "cabinet", WallOpt{});
-  if (rng.bernoulli(0.3))
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.8f, 1.2f), frange(rng, 1.6f, 2.0f), 0.35f), "shelf",
-              WallOpt{});
+  if (rng.bernoulli(0.6)) {
+    wall_storage(R, "cabinet", {1.2f, 1.8f}, {0.8f, 0.95f}, 0.45f);
+  }
+  if (rng.bernoulli(0.3)) {
+    wall_storage(R, "shelf", {0.8f, 1.2f}, {1.6f, 2.0f}, 0.35f);
+  }
   place_plant(R, 0.5);
   place_picture(R, 0.5);
   if (rng.bernoulli(0.2)) {
@@ -819,7 +848,9 @@ void living_room(RoomFurnisher& R) {
       R.near(cp, lamp, "lamp", x, -0.5f * couch.d + 0.5f * lamp.d, 0, 0.f, false, 0.f, group);
     }
     if (rng.bernoulli(0.55)) {
-      const Shape pic = shapes::picture(rng, frange(rng, 0.8f, 1.4f), frange(rng, 0.5f, 0.8f));
+      const float h = frange(rng, 0.5f, 0.8f);
+      const float w = frange(rng, 0.8f, 1.4f);
+      const Shape pic = shapes::picture(rng, w, h);
       WallOpt o;
       o.side = cp.side;
       o.fixed_u = true;
@@ -875,13 +906,12 @@ void living_room(RoomFurnisher& R) {
     o.tries = 16;
     R.on_wall(shapes::couch(rng, frange(rng, 1.6f, 2.0f)), "couch", o);
   }
-  if (rng.bernoulli(0.6))
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.8f, 1.2f), frange(rng, 1.7f, 2.0f),
-                            frange(rng, 0.3f, 0.36f)),
-              "shelf", WallOpt{});
-  if (rng.bernoulli(0.3))
-    R.on_wall(shapes::cabinet(rng, frange(rng, 0.8f, 1.4f), frange(rng, 0.7f, 1.0f), 0.42f),
-              "cabinet", WallOpt{});
+  if (rng.bernoulli(0.6)) {
+    wall_storage(R, "shelf", {0.8f, 1.2f}, {1.7f, 2.0f}, {0.3f, 0.36f});
+  }
+  if (rng.bernoulli(0.3)) {
+    wall_storage(R, "cabinet", {0.8f, 1.4f}, {0.7f, 1.0f}, 0.42f);
+  }
   place_plant(R, 0.85);
   place_plant(R, 0.45);
   place_picture(R, 0.5);
@@ -896,15 +926,15 @@ void living_room(RoomFurnisher& R) {
 void office(RoomFurnisher& R) {
   Rng& rng = R.rng();
   desk_set(R, 0.4);
-  if (rng.bernoulli(0.85))
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.7f, 1.2f), frange(rng, 1.6f, 2.0f), 0.32f), "shelf",
-              WallOpt{});
-  if (rng.bernoulli(0.4))
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.7f, 1.2f), frange(rng, 1.6f, 2.0f), 0.32f), "shelf",
-              WallOpt{});
-  if (rng.bernoulli(0.5))
-    R.on_wall(shapes::cabinet(rng, frange(rng, 0.45f, 0.9f), frange(rng, 0.7f, 1.3f), 0.5f),
-              "cabinet", WallOpt{});
+  if (rng.bernoulli(0.85)) {
+    wall_storage(R, "shelf", {0.7f, 1.2f}, {1.6f, 2.0f}, 0.32f);
+  }
+  if (rng.bernoulli(0.4)) {
+    wall_storage(R, "shelf", {0.7f, 1.2f}, {1.6f, 2.0f}, 0.32f);
+  }
+  if (rng.bernoulli(0.5)) {
+    wall_storage(R, "cabinet", {0.45f, 0.9f}, {0.7f, 1.3f}, 0.5f);
+  }
   place_plant(R, 0.5);
   if (rng.bernoulli(0.2)) {
     WallOpt o;
@@ -926,15 +956,13 @@ void hallway(RoomFurnisher& R) {
     WallOpt o;
     o.keepout = 0.f;
     o.tries = 16;
-    R.on_wall(shapes::cabinet(rng, frange(rng, 0.8f, 1.2f), frange(rng, 0.75f, 0.9f), 0.32f),
-              "cabinet", o);
+    { wall_storage(R, "cabinet", {0.8f, 1.2f}, {0.75f, 0.9f}, 0.32f, o); }
   }
   if (R.short_side() >= 1.45f && rng.bernoulli(0.2)) {
     WallOpt o;
     o.keepout = 0.f;
     o.tries = 16;
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.6f, 1.0f), frange(rng, 1.4f, 1.9f), 0.28f), "shelf",
-              o);
+    { wall_storage(R, "shelf", {0.6f, 1.0f}, {1.4f, 1.9f}, 0.28f, o); }
   }
   const int pics = irange(rng, 1, 3) + (R.long_side() > 10.f ? 1 : 0);
   for (int k = 0; k < pics; ++k) place_picture(R, 1.0, 10);
@@ -942,17 +970,19 @@ void hallway(RoomFurnisher& R) {
 
 void entryway(RoomFurnisher& R) {
   Rng& rng = R.rng();
-  if (rng.bernoulli(0.6))
-    R.on_wall(shapes::cabinet(rng, frange(rng, 0.8f, 1.1f), frange(rng, 0.9f, 1.1f), 0.35f),
-              "cabinet", WallOpt{});
+  if (rng.bernoulli(0.6)) {
+    wall_storage(R, "cabinet", {0.8f, 1.1f}, {0.9f, 1.1f}, 0.35f);
+  }
   if (rng.bernoulli(0.4))
     R.on_wall(shapes::bench(rng, frange(rng, 0.9f, 1.3f)), "bench", WallOpt{});
-  if (rng.bernoulli(0.3))
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.6f, 1.0f), frange(rng, 1.6f, 1.9f), 0.35f), "shelf",
-              WallOpt{});
+  if (rng.bernoulli(0.3)) {
+    wall_storage(R, "shelf", {0.6f, 1.0f}, {1.6f, 1.9f}, 0.35f);
+  }
   place_plant(R, 0.6);
   if (rng.bernoulli(0.5)) {
-    const Shape m = shapes::mirror(rng, frange(rng, 0.5f, 0.8f), frange(rng, 0.8f, 1.2f));
+    const float h = frange(rng, 0.8f, 1.2f);
+    const float w = frange(rng, 0.5f, 0.8f);
+    const Shape m = shapes::mirror(rng, w, h);
     WallOpt o;
     o.mounted = true;
     o.keepout = 0.f;
@@ -980,12 +1010,12 @@ void laundry(RoomFurnisher& R) {
              group);
   }
   if (rng.bernoulli(0.5)) R.on_wall(shapes::utility_sink(rng), "sink", o);
-  if (rng.bernoulli(0.5))
-    R.on_wall(shapes::cabinet(rng, frange(rng, 0.5f, 0.9f), frange(rng, 0.8f, 1.8f), 0.45f),
-              "cabinet", o);
-  if (rng.bernoulli(0.5))
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.5f, 0.9f), frange(rng, 1.4f, 1.9f), 0.35f), "shelf",
-              o);
+  if (rng.bernoulli(0.5)) {
+    wall_storage(R, "cabinet", {0.5f, 0.9f}, {0.8f, 1.8f}, 0.45f, o);
+  }
+  if (rng.bernoulli(0.5)) {
+    wall_storage(R, "shelf", {0.5f, 0.9f}, {1.4f, 1.9f}, 0.35f, o);
+  }
 }
 
 void closet(RoomFurnisher& R) {
@@ -998,10 +1028,9 @@ void closet(RoomFurnisher& R) {
     o.avoid_doors = false;
     if (rng.bernoulli(0.4))
       R.on_wall(shapes::wardrobe(rng, frange(rng, 0.8f, 1.6f)), "wardrobe", o);
-    else
-      R.on_wall(shapes::shelf(rng, frange(rng, 0.7f, 1.4f), frange(rng, 1.7f, 2.1f),
-                              frange(rng, 0.4f, 0.5f)),
-                "shelf", o);
+    else {
+      wall_storage(R, "shelf", {0.7f, 1.4f}, {1.7f, 2.1f}, {0.4f, 0.5f}, o);
+    }
   }
   if (rng.bernoulli(0.3)) R.on_wall(shapes::storage_box(rng), "box", WallOpt{});
 }
@@ -1014,9 +1043,7 @@ void pantry(RoomFurnisher& R) {
     o.keepout = 0.5f;
     o.tries = 16;
     o.avoid_doors = false;
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.6f, 1.2f), frange(rng, 1.7f, 2.0f),
-                            frange(rng, 0.35f, 0.45f)),
-              "shelf", o);
+    { wall_storage(R, "shelf", {0.6f, 1.2f}, {1.7f, 2.0f}, {0.35f, 0.45f}, o); }
   }
   if (rng.bernoulli(0.12)) R.on_wall(shapes::refrigerator(rng), "refrigerator", WallOpt{});
   if (rng.bernoulli(0.3)) R.on_wall(shapes::storage_box(rng), "box", WallOpt{});
@@ -1025,30 +1052,30 @@ void pantry(RoomFurnisher& R) {
 void storage(RoomFurnisher& R) {
   Rng& rng = R.rng();
   const int n = irange(rng, 1, 2);
-  for (int k = 0; k < n; ++k)
-    R.on_wall(shapes::shelf(rng, frange(rng, 0.8f, 1.4f), frange(rng, 1.6f, 2.0f), 0.45f), "shelf",
-              WallOpt{});
+  for (int k = 0; k < n; ++k) {
+    wall_storage(R, "shelf", {0.8f, 1.4f}, {1.6f, 2.0f}, 0.45f);
+  }
   const int boxes = irange(rng, 1, 3);
   for (int k = 0; k < boxes; ++k) {
     WallOpt o;
     o.keepout = 0.f;
     R.on_wall(shapes::storage_box(rng), "box", o);
   }
-  if (rng.bernoulli(0.3))
-    R.on_wall(shapes::cabinet(rng, frange(rng, 0.6f, 1.0f), frange(rng, 1.2f, 1.9f), 0.5f),
-              "cabinet", WallOpt{});
+  if (rng.bernoulli(0.3)) {
+    wall_storage(R, "cabinet", {0.6f, 1.0f}, {1.2f, 1.9f}, 0.5f);
+  }
 }
 
 void garage(RoomFurnisher& R) {
   Rng& rng = R.rng();
   const int shelves = irange(rng, 1, 3);
-  for (int k = 0; k < shelves; ++k)
-    R.on_wall(shapes::shelf(rng, frange(rng, 1.0f, 1.5f), frange(rng, 1.7f, 2.0f), 0.45f), "shelf",
-              WallOpt{});
+  for (int k = 0; k < shelves; ++k) {
+    wall_storage(R, "shelf", {1.0f, 1.5f}, {1.7f, 2.0f}, 0.45f);
+  }
   const int cabinets = irange(rng, 1, 2);
-  for (int k = 0; k < cabinets; ++k)
-    R.on_wall(shapes::cabinet(rng, frange(rng, 0.8f, 1.2f), frange(rng, 1.6f, 2.0f), 0.5f),
-              "cabinet", WallOpt{});
+  for (int k = 0; k < cabinets; ++k) {
+    wall_storage(R, "cabinet", {0.8f, 1.2f}, {1.6f, 2.0f}, 0.5f);
+  }
   if (rng.bernoulli(0.6))
     R.on_wall(shapes::workbench(rng, frange(rng, 1.4f, 2.0f)), "workbench", WallOpt{});
   const int boxes = irange(rng, 1, 4);

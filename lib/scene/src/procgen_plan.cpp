@@ -610,8 +610,14 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan) {
   if (!dining_done) S.push_back(single(rng, "dining room", true));
   N.push_back(single(rng, "bathroom"));
   const int have_bedrooms = master ? 1 : 0;
-  for (int b = have_bedrooms; b < 2; ++b)
-    N.push_back(bed_suite(rng, rng.bernoulli(0.5), rng.bernoulli(0.4)));
+  for (int b = have_bedrooms; b < 2; ++b) {
+    // One draw per statement: the order in which a call's arguments are evaluated is unspecified
+    // (GCC went right to left, clang left to right, so the houses differed between compilers).
+    // This is GCC's order, so the houses GCC builds made are unchanged.
+    const bool closet = rng.bernoulli(0.4);
+    const bool bath = rng.bernoulli(0.5);
+    N.push_back(bed_suite(rng, bath, closet));
+  }
   if (twin) {
     Recipe connector = single(rng, "hallway");
     connector.stretch = 0;

@@ -1,4 +1,5 @@
 #include <beyond/core/error.hpp>
+#include <beyond/core/json_util.hpp>
 #include <beyond/scene/scene.hpp>
 
 #include <algorithm>
@@ -65,7 +66,16 @@ void Scene::validate(const std::string& source) const {
     if (i > 0 && objects[i - 1].id > o.id) throw InputError(source, "objects", "not sorted by id");
     if (o.category.empty())
       throw InputError(source, "objects[" + std::to_string(i) + "].category", "is empty");
+    // Names end up in JSON files (sidecars, episodes, result lines), which hold UTF-8 only.
+    if (!is_valid_utf8(o.category))
+      throw InputError(source, "objects[" + std::to_string(i) + "].category", "is not UTF-8");
+    if (!is_valid_utf8(o.name))
+      throw InputError(source, "objects[" + std::to_string(i) + "].name", "is not UTF-8");
   }
+  for (size_t i = 0; i < rooms.size(); ++i)
+    if (!is_valid_utf8(rooms[i].type))
+      throw InputError(source, "rooms[" + std::to_string(i) + "].type", "is not UTF-8");
+  if (!is_valid_utf8(id)) throw InputError(source, "id", "is not UTF-8");
   for (size_t t = 0; t < triangle_object.size(); ++t) {
     const int oid = triangle_object[t];
     if (oid != 0 && !ids.count(oid))

@@ -1,7 +1,6 @@
 #include <beyond/core/error.hpp>
+#include <beyond/core/parallel.hpp>
 #include <beyond/task/objectnav_task.hpp>
-
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -63,7 +62,7 @@ std::shared_ptr<const GoalField> GoalFields::for_episode(const Episode& episode)
 
 void GoalFields::build(const std::vector<std::string>& keys) const {
   const std::vector<std::string> todo = keys.empty() ? this->keys() : keys;
-  tbb::parallel_for(size_t{0}, todo.size(), [&](size_t i) { get(todo[i]); });
+  beyond::parallel_for_each_index(size_t{0}, todo.size(), [&](size_t i) { get(todo[i]); });
 }
 
 std::vector<std::string> GoalFields::keys() const {

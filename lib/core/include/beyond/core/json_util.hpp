@@ -55,4 +55,8 @@ class JsonField {
   std::string path_;
 };
 
+/// True when `s` is valid UTF-8, as every string written into a JSON file must be (nlohmann
+/// refuses to serialise anything else).
+bool is_valid_utf8(const std::string& s);
+
 }  // namespace beyond

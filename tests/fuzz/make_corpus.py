@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""Writes the fuzz targets' seed corpora (tests/fuzz/corpus/<target>/) from the tests' fixtures,
+the bad-input corpus and the committed presets, specs, thresholds and model cards. Small files
+only (each under 8 KB); deterministic. Run from anywhere: python3 tests/fuzz/make_corpus.py.
+Inputs of crashes the fuzzers found are kept in corpus/<target>/regression-* (not written here)."""
+import glob
+import gzip
+import hashlib
+import json
+import os
+import random
+import struct
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+OUT = os.path.join(ROOT, "tests", "fuzz", "corpus")
+BAD = os.path.join(ROOT, "tests", "bad_inputs", "files")
+FIX = os.path.join(ROOT, "tests", "fixtures")
+LIMIT = 8192
+
+
+def put(target, name, data):
+    if isinstance(data, str):
+        data = data.encode()
+    if len(data) > LIMIT:
+        raise SystemExit(f"{target}/{name}: {len(data)} bytes, over {LIMIT}")
+    os.makedirs(os.path.join(OUT, target), exist_ok=True)
+    with open(os.path.join(OUT, target, name), "wb") as f:
+        f.write(data)
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def gz(data):
+    return gzip.compress(data, mtime=0)
+
+
+def ungz(data):
+    try:
+        return gzip.decompress(data)
+    except (OSError, EOFError):
+        return data  # not gzip, or a truncated stream: the bytes as they are
+
+
+def compact(doc):
+    return json.dumps(doc, separators=(",", ":")).encode()
+
+
+def clear():
+    for path in glob.glob(os.path.join(OUT, "*", "seed-*")):
+        os.remove(path)
+
+
+def habitat():
+    # Real files: the MP3D ObjectNav val_mini (trimmed to 2 episodes and their goals) and the
+    # Gibson PointNav content file (trimmed to 4 episodes).
+    mp3d = json.loads(gzip.open(os.path.join(
+        FIX, "habitat", "objectnav_mp3d_2020_val_mini", "val_mini.json.gz")).read())
+    episodes = mp3d["episodes"][:2]
+    for e in episodes:
+        e["shortest_paths"] = [e["shortest_paths"][0][:3]] if e.get("shortest_paths") else None
+    keys = {e["scene_id"].split("/")[-1] + "_" + e["object_category"] for e in episodes}
+    goals = {}
+    for k in sorted(keys):
+        goals[k] = mp3d["goals_by_category"][k][:1]
+        for g in goals[k]:
+            g["view_points"] = g["view_points"][:2]
+    small = {"goals_by_category": goals, "episodes": episodes,
+             "category_to_task_category_id": mp3d["category_to_task_category_id"],
+             "category_to_mp3d_category_id": mp3d["category_to_mp3d_category_id"]}
+    gibson = json.loads(gzip.open(os.path.join(
+        FIX, "habitat", "pointnav_gibson_v2_val_mini", "content", "Pablo.json.gz")).read())
+    gibson["episodes"] = gibson["episodes"][:4]
+    for name, doc in (("mp3d-objectnav", small), ("gibson-pointnav", gibson)):
+        put("habitat_json", f"seed-{name}.json", compact(doc))
+        put("habitat_json_gz", f"seed-{name}.json.gz", gz(compact(doc)))
+    for path in sorted(glob.glob(os.path.join(BAD, "*.json.gz"))):
+        name = os.path.basename(path)[: -len(".json.gz")]
+        put("habitat_json", f"seed-bad-{name}.json", ungz(read(path)))
+        put("habitat_json_gz", f"seed-bad-{name}.json.gz", read(path))
+
+
+def sidecars():
+    side = read(os.path.join(FIX, "scenes", "two_boxes.semantic.json"))
+    put("sidecar", "seed-two_boxes.json", side)
+    doc = json.loads(side)
+    doc["up"] = "y"
+    doc.pop("mesh_objects")
+    put("sidecar", "seed-y-up-runs-only.json", compact(doc))
+    doc.pop("triangle_objects")
+    doc["mesh_objects"] = {"floor": 5, "box": 9}
+    put("sidecar", "seed-mesh-objects-only.json", compact(doc))
+    put("sidecar", "seed-bad.json", read(os.path.join(BAD, "sidecar_bad.semantic.json")))
+
+
+def plys():
+    put("ply", "seed-quads_colored.ply", read(os.path.join(FIX, "scenes", "quads_colored.ply")))
+    put("ply", "seed-truncated.ply", read(os.path.join(BAD, "scene_truncated.ply")))
+    # Replica's binary layout: float xyz + uchar rgb vertices, quads with an int object_id.
+    verts = [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1), (0, 1, 0), (1, 1, 0)]
+    faces = [((0, 1, 2, 3), 4), ((0, 1, 5, 4), 6)]
+    header = ("ply\nformat binary_little_endian 1.0\n"
+              f"element vertex {len(verts)}\nproperty float x\nproperty float y\n"
+              "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+              f"element face {len(faces)}\nproperty list uchar int vertex_indices\n"
+              "property int object_id\nend_header\n").encode()
+    body = b"".join(struct.pack("<fffBBB", *v, 200, 100, 50) for v in verts)
+    body += b"".join(struct.pack("<B4ii", 4, *f, oid) for f, oid in faces)
+    put("ply", "seed-replica-binary.ply", header + body)
+    ascii_ply = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                 "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                 "property int object_id\nend_header\n0 0 0\n1 0 0\n0 0 1\n3 0 1 2 7\n")
+    put("ply", "seed-ascii-object-id.ply", ascii_ply)
+
+
+def glb():
+    rng = random.Random(1)
+    for i in range(8):
+        put("glb_roundtrip", f"seed-random-{i}", bytes(rng.randrange(256) for _ in range(512)))
+
+
+def json_files(target, patterns):
+    for pattern in patterns:
+        for path in sorted(glob.glob(os.path.join(ROOT, pattern))):
+            put(target, "seed-" + os.path.basename(path), read(path))
+
+
+def results():
+    run_manifest = {"pipeline_name": "oracle", "episodes": "episodes/demo/set0",
+                    "scenes_dir": "datasets",
+                    "fingerprint": {"pipeline": {"agent": "oracle", "privileged": True},
+                                    "episodes_hash": "c757308f99aead99", "shard": "0/1"}}
+    for name in ("oracle", "forward-only", "exchangeable"):
+        lines = read(os.path.join(FIX, "golden", f"{name}.jsonl")).split(b"\n")
+        body = b"\n".join(lines[:3]) + b"\n"
+        put("results", f"seed-{name}.jsonl", body)
+        put("results", f"seed-{name}-with-manifest",
+            compact(run_manifest) + b"\n#results\n" + body)
+    put("results", "seed-garbage.jsonl", read(os.path.join(BAD, "results_garbage.jsonl")))
+
+
+def model_cards():
+    weights = b"beyond fuzz weights\n"  # model_card.cpp's fixed model.pt
+    sha = hashlib.sha256(weights).hexdigest()
+    for path in sorted(glob.glob(os.path.join(ROOT, "models", "*", "card.json"))):
+        card = json.loads(read(path))
+        card["sha256"] = sha
+        card.pop("log", None)
+        put("model_card", "seed-" + os.path.basename(os.path.dirname(path)) + ".json",
+            json.dumps(card, indent=1).encode())
+
+
+def main():
+    clear()
+    habitat()
+    sidecars()
+    plys()
+    glb()
+    json_files("preset", ["lib/agents/presets/*.json", "lib/learn/presets/*.json",
+                          "tests/fixtures/golden/*-*.json", "tests/bad_inputs/files/preset_*.json"])
+    json_files("episode_spec", ["episodes/specs/*.json", "tests/fixtures/golden/spec.json",
+                                "tests/bad_inputs/files/spec_*.json"])
+    json_files("thresholds", [".ci/thresholds.json", "reports/demo-thresholds.json",
+                              "tests/bad_inputs/files/thresholds_*.json"])
+    results()
+    model_cards()
+
+
+if __name__ == "__main__":
+    main()

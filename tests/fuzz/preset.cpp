@@ -1,0 +1,18 @@
+/// Fuzz target: a pipeline preset file (`eval --pipeline FILE.json`): parsed, its modules
+/// resolved through the registry and the agent built with its parameters, as eval does before
+/// the first episode. The external agent is parsed but not built (building it starts a command).
+#include "fuzz_common.hpp"
+
+#include <beyond/agents/agent.hpp>
+
+using namespace beyond;
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const fs::path file = fuzz::write_input("preset.json", fuzz::as_text(data, size));
+  fuzz::accepts([&] {
+    const PipelinePreset preset = resolve_pipeline(file.string());
+    describe_pipeline(preset);
+    if (preset.agent != "external") make_agent(preset);
+  });
+  return 0;
+}
