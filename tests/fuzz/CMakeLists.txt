@@ -2,7 +2,8 @@
 # tests/fuzz/<name>.cpp -> fuzz_<name>, its seed corpus in tests/fuzz/corpus/<name>/ (made by
 # make_corpus.py from the tests' fixtures; inputs of crashes found are added there). Every module
 # is compiled with -fsanitize=fuzzer-no-link (coverage) and these link libFuzzer's main.
-# ctest runs each target once over its corpus (-runs=0): the regression test of what was found.
+# ctest runs each target once over its corpus (-runs=0, 30 s per input at most): the regression
+# test of what was found.
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/targets.txt fuzz_targets)  # also read by the Makefile
 set(fuzz_libs_habitat_json beyond::task)
 set(fuzz_libs_habitat_json_gz beyond::task)
@@ -24,7 +25,7 @@ foreach(name ${fuzz_targets})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   if(BEYOND_BUILD_TESTS)
     add_test(NAME fuzz_corpus_${name}
-             COMMAND fuzz_${name} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+             COMMAND fuzz_${name} -runs=0 -timeout=30 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
     set_tests_properties(fuzz_corpus_${name} PROPERTIES LABELS fuzz)
   endif()
 endforeach()

@@ -381,7 +381,7 @@ PlyMesh read_ply(const fs::path& path) {
         }
       }
       have_faces = true;
-    } else {
+    } else if (!el.props.empty()) {  // an element with no properties has no data to skip
       for (uint64_t i = 0; i < el.count; ++i)
         for (const auto& p : el.props) {
           if (p.is_list) {
