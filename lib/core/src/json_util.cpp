@@ -43,7 +43,11 @@ int64_t JsonField::as_int() const {
   if (j_->is_number_integer() || j_->is_number_unsigned()) return j_->get<int64_t>();
   if (j_->is_number_float()) {
     const double v = j_->get<double>();
-    if (std::isfinite(v) && v == std::floor(v)) return static_cast<int64_t>(v);
+    // Whole and within int64's range (converting a double outside it is undefined behaviour;
+    // found by tests/fuzz/sidecar: an object id of 1.22e20).
+    if (std::isfinite(v) && v == std::floor(v) && v >= -9223372036854775808.0 &&
+        v < 9223372036854775808.0)
+      return static_cast<int64_t>(v);
   }
   fail("expected an integer");
 }
