@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <string>
 #include <string_view>
 
@@ -30,13 +29,7 @@ inline const fs::path& work_dir() {
 /// Writes `bytes` to work_dir()/name (replacing it) and returns the path.
 inline fs::path write_input(const std::string& name, std::string_view bytes) {
   const fs::path path = work_dir() / name;
-  fs::create_directories(path.parent_path());
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) {
-    std::fprintf(stderr, "fuzz: cannot write %s\n", path.c_str());
-    std::abort();
-  }
+  write_file_atomic(path, std::string(bytes));
   return path;
 }
 
