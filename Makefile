@@ -99,11 +99,14 @@ models: build
 #  - `make tsan`: the eval, episode-generation and report suites under TSan.
 #  - `make fuzz FUZZ_SECONDS=N`: each fuzz target (tests/fuzz) for N seconds, FUZZ_JOBS at a time,
 #    from its checked-in corpus; a crash fails it and names the input (tests/fuzz/run.sh).
+#    FUZZ_CLOCK=cpu counts N in CPU seconds of each fuzzer; FUZZ_TIMEOUT is the per-input limit.
 SAN_BUILD    ?= build-san
 TSAN_BUILD   ?= build-tsan
 SAN_SKIP     ?= ci_gate|package_consumer|DemoHouses.ExactGeodesicMatchesAnIndependentFlatFloorSolver
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS    ?= $(JOBS)
+FUZZ_CLOCK   ?= wall
+FUZZ_TIMEOUT ?= 20
 SAN_CMAKE := -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
              "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
              "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DBEYOND_BUILD_BENCH=OFF
@@ -137,7 +140,7 @@ fuzz-build: deps-san $(SAN_BUILD)/CMakeCache.txt
 	cmake --build $(SAN_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
 
 fuzz: fuzz-build
-	$(SAN_ENV) bash tests/fuzz/run.sh $(SAN_BUILD) $(FUZZ_SECONDS) $(FUZZ_JOBS) $(FUZZ_TARGETS)
+	$(SAN_ENV) FUZZ_CLOCK=$(FUZZ_CLOCK) FUZZ_TIMEOUT=$(FUZZ_TIMEOUT) bash tests/fuzz/run.sh $(SAN_BUILD) $(FUZZ_SECONDS) $(FUZZ_JOBS) $(FUZZ_TARGETS)
 
 # The C++ package (headers, static libraries, lib/cmake/beyond, the beyond binary) under PREFIX.
 PREFIX ?= /usr/local
