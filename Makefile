@@ -12,7 +12,7 @@ CMAKE_FLAGS ?=
 DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev \
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
             libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev \
-            python3 python3-numpy libtorch-dev libopenblas0-openmp libssl-dev
+            python3 python3-numpy libtorch-dev libopenblas0-openmp libssl-dev assimp-testmodels
 
 .PHONY: all deps deps-san build test test-slurm demo models bench format clean install sanitize tsan fuzz fuzz-build
 

@@ -8,6 +8,7 @@
 #include <beyond/nav/agent.hpp>
 #include <beyond/nav/complexity.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
 #include <beyond/scene/stats.hpp>
 
 #include <iostream>
@@ -24,7 +25,54 @@ struct Options {
   bool body_given = false, agent_given = false;
   std::string cache = ".cache/navmesh";
   bool no_nav = false;
+  std::string name_patterns;
+  bool explain = false;
 };
+
+/// scene-stats --explain: what each named element of each scene was taken for, and why.
+std::string explain_text(
+    const std::vector<std::pair<std::string, std::vector<beyond::NamedElement>>>& scenes,
+    const beyond::CategoryTable& cats, bool as_json) {
+  using namespace beyond;
+  auto goal_of = [&](const NamedElement& e) -> std::string {
+    if (e.match.kind != NameKind::Object) return "";
+    const GoalCategory* g = cats.goal_of_scene_category(e.match.category);
+    return g ? g->name : "";
+  };
+  if (as_json) {
+    json arr = json::array();
+    for (const auto& [id, elements] : scenes) {
+      json els = json::array();
+      for (const NamedElement& e : elements)
+        els.push_back({{"node", e.node},
+                       {"kind", to_string(e.match.kind)},
+                       {"category", e.match.category},
+                       {"goal", goal_of(e)},
+                       {"object_id", e.object_id},
+                       {"triangles", e.triangles},
+                       {"rule", e.match.rule}});
+      arr.push_back({{"scene", id}, {"elements", els}});
+    }
+    return json({{"scenes", arr}}).dump(2) + "\n";
+  }
+  std::string text;
+  for (const auto& [id, elements] : scenes) {
+    text += "## " + id + "\n\n";
+    if (elements.empty()) {
+      text +=
+          "Objects from its semantic annotation (sidecar or Replica folder), not from names.\n\n";
+      continue;
+    }
+    TextTable t;
+    t.header = {"node", "kind", "category", "goal class", "object id", "triangles", "rule"};
+    for (const NamedElement& e : elements)
+      t.add_row({e.node, to_string(e.match.kind), e.match.category, goal_of(e),
+                 e.object_id ? std::to_string(e.object_id) : "-", std::to_string(e.triangles),
+                 e.match.rule.empty() ? "no rule matched: structure" : e.match.rule});
+    text += t.markdown() + "\n";
+  }
+  return text;
+}
 
 /// The body preset: --body, or the deprecated --agent (with a warning).
 std::string body_preset(const Options& o) {
@@ -42,8 +90,21 @@ int run(const Options& o) {
   std::vector<ComplexityResult> nav;
   const std::string body = body_preset(o);
   const AgentSpec agent = agent_preset(body);
+  const NamePatternTable patterns =
+      o.name_patterns.empty()
+          ? NamePatternTable::builtin()
+          : NamePatternTable::from_json_file(o.name_patterns).then(NamePatternTable::builtin());
+  std::vector<std::pair<std::string, std::vector<NamedElement>>> explained;
   for (const auto& path : list_scenes(o.scenes)) {
-    const Scene scene = load_scene(path);
+    LoadOptions lo;
+    lo.name_patterns = &patterns;
+    std::vector<NamedElement> elements;
+    lo.named_elements = &elements;
+    const Scene scene = load_scene(path, lo);
+    if (o.explain) {
+      explained.emplace_back(scene.id, std::move(elements));
+      continue;
+    }
     all.push_back(compute_stats(scene, cats));
     if (!o.no_nav) {
       const NavMesh mesh = NavMesh::build_cached(scene, agent.navmesh_settings(), o.cache);
@@ -52,7 +113,9 @@ int run(const Options& o) {
   }
 
   std::string text;
-  if (o.json_out) {
+  if (o.explain) {
+    text = explain_text(explained, cats, o.json_out);
+  } else if (o.json_out) {
     json arr = json::array();
     for (size_t i = 0; i < all.size(); ++i) {
       json j = to_json(all[i]);
@@ -109,6 +172,12 @@ BEYOND_COMMAND(
       sub.add_option("--cache", o->cache, "Navmesh cache folder")->capture_default_str();
       sub.add_flag("--no-nav", o->no_nav, "Skip the navmesh and the navigation complexity");
       sub.add_option("--out", o->out, "Write to this file instead of stdout");
+      sub.add_option("--name-patterns", o->name_patterns,
+                     "For meshes without a sidecar: name rules (beyond-name-patterns/1 JSON) tried "
+                     "before the built-in ones (lib/scene/data/name_patterns.json)");
+      sub.add_flag("--explain", o->explain,
+                   "List each named element of each scene: the object, category and goal class "
+                   "it was taken for, and the rule that decided (instead of the statistics)");
       return [=] {
         o->body_given = body->count() > 0;
         o->agent_given = agent->count() > 0;

@@ -2,3 +2,11 @@ find_package(assimp REQUIRED)
 find_package(CGAL REQUIRED)
 beyond_module(scene DEPS beyond::core assimp::assimp)
 beyond_cgal(beyond_scene)
+
+# The built-in name-pattern table is data (data/name_patterns.json), compiled in as a string.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/data/name_patterns.json)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/name_patterns.json BEYOND_NAME_PATTERNS_JSON)
+configure_file(src/name_patterns_data.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/beyond_name_patterns_data.hpp @ONLY)
+target_include_directories(beyond_scene PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

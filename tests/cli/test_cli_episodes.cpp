@@ -7,7 +7,9 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 #include <cstdlib>
+#include <map>
 
 using namespace beyond;
 
@@ -109,4 +111,55 @@ TEST(CliEpisodes, BadInputIsOneLineExitTwoAndNoOutput) {
           " --out " + out.string());
   EXPECT_EQ(r.rc, kExitBadInput);
   EXPECT_NE(r.err.find("val"), std::string::npos) << r.err;
+}
+
+TEST(CliEpisodes, SceneStatsTakesARealIfcHousesObjectsFromItsNamesAndExplainsThem) {
+  // The KIT FZK-Haus from Debian's assimp-testmodels (`make deps` installs it): no sidecar, every
+  // element a named IFC node (docs/real-buildings.md).
+  const std::string house = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
+  if (!fs::exists(house)) GTEST_SKIP() << house << " missing (Debian's assimp-testmodels)";
+  const CliResult stats = run("scene-stats --json --no-nav --scenes " + house);
+  ASSERT_EQ(stats.rc, 0) << stats.err;
+  const json s = json::parse(stats.out)["scenes"][0];
+  EXPECT_EQ(s["objects"].get<int>(), 21);
+  EXPECT_EQ(s["goal_counts"]["bed"].get<int>(), 1);
+  EXPECT_EQ(s["goal_counts"]["toilet"].get<int>(), 1);
+  EXPECT_EQ(s["goal_counts"]["chair"].get<int>(), 2);  // the office chair and the armchair
+  EXPECT_EQ(s["goal_counts"]["dining table"].get<int>(), 0);
+
+  const CliResult ex = run("scene-stats --explain --json --scenes " + house);
+  ASSERT_EQ(ex.rc, 0) << ex.err;
+  std::map<std::string, json> by_element;
+  const json explained = json::parse(ex.out);
+  for (const json& e : explained["scenes"][0]["elements"]) {
+    const std::string node = e["node"];
+    by_element[node.substr(0, node.size() - 23)] = e;  // the GUID dropped
+  }
+  const json bed = by_element.at("IfcFurnishingElement_Doppelbett");
+  EXPECT_EQ(bed["kind"], "object");
+  EXPECT_EQ(bed["category"], "bed");
+  EXPECT_EQ(bed["goal"], "bed");
+  EXPECT_EQ(bed["rule"], "contains \"bett\" (builtin name patterns)");
+  EXPECT_GT(bed["triangles"].get<int>(), 0);
+  EXPECT_EQ(by_element.at("IfcFurnishingElement_WC")["goal"], "toilet");
+  EXPECT_EQ(by_element.at("IfcDoor_Haustuer")["kind"], "door");
+  EXPECT_EQ(by_element.at("IfcFurnishingElement_Buerotisch")["goal"], "");  // a desk
+
+  // The user's rules come first: here the desk counts as a dining table.
+  const fs::path mine = work() / "my_patterns.json";
+  write_file_atomic(mine, R"({"format": "beyond-name-patterns/1",
+                              "rules": [{"contains": "tisch", "category": "dining table"}]})");
+  const CliResult with =
+      run("scene-stats --json --no-nav --scenes " + house + " --name-patterns " + mine.string());
+  ASSERT_EQ(with.rc, 0) << with.err;
+  EXPECT_EQ(json::parse(with.out)["scenes"][0]["goal_counts"]["dining table"].get<int>(), 1);
+
+  // A bad rule file is one line naming the file and the rule, exit 2.
+  write_file_atomic(mine, R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x"}]})");
+  const CliResult bad =
+      run("scene-stats --explain --scenes " + house + " --name-patterns " + mine.string());
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find(mine.string()), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("rules[0]"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }

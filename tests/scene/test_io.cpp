@@ -490,9 +490,18 @@ TEST(ApplySidecar, BadSidecarsAreInputErrorsNamingTheFile) {
   write_text(side, R"({"format": "beyond-semantic/1", "floors": [{"y": NaN}]})");
   expect_input_error([&] { load_scene(dir / "s.obj"); }, side, "invalid JSON");
 
-  // The mesh alone (sidecar removed) still loads as all structure.
+  // The mesh alone (sidecar removed) takes its objects from its node names: of "floor", "box"
+  // and "shelf" only the shelf is one (triangles 14 and 15); without names, all is structure.
   fs::remove(side);
-  EXPECT_EQ(load_scene(dir / "s.obj").triangle_object, std::vector<int32_t>(16, 0));
+  std::vector<int32_t> named(16, 0);
+  named[14] = named[15] = 1;
+  const Scene alone = load_scene(dir / "s.obj");
+  EXPECT_EQ(alone.triangle_object, named);
+  ASSERT_EQ(alone.objects.size(), 1u);
+  EXPECT_EQ(alone.objects[0].category, "shelving");
+  LoadOptions no_names;
+  no_names.objects_from_names = false;
+  EXPECT_EQ(load_scene(dir / "s.obj", no_names).triangle_object, std::vector<int32_t>(16, 0));
 }
 
 TEST(ApplySidecar, MeshObjectsMapNamedMeshes) {

@@ -2,6 +2,7 @@
 /// name (aiProcess_PreTransformVertices would merge meshes by material and lose the names).
 #include <beyond/core/error.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -20,6 +21,17 @@ struct Walker {
   std::vector<std::string> names;
   std::unordered_map<std::string, int32_t> name_index;
   std::vector<int32_t> tri_name;
+  // The element each triangle belongs to: the nearest node, the mesh's own or an ancestor, whose
+  // name is not anonymous (one element per node, even when two nodes share a name).
+  std::vector<std::string> elements;
+  std::unordered_map<const aiNode*, int32_t> element_index;
+  std::vector<int32_t> tri_element;
+
+  int32_t element_of(const aiNode* owner) {
+    const auto [it, fresh] = element_index.emplace(owner, static_cast<int32_t>(elements.size()));
+    if (fresh) elements.emplace_back(owner ? owner->mName.C_Str() : "");
+    return it->second;
+  }
 
   int32_t intern(const std::string& name) {
     const auto [it, fresh] = name_index.emplace(name, static_cast<int32_t>(names.size()));
@@ -27,7 +39,8 @@ struct Walker {
     return it->second;
   }
 
-  void add_mesh(const aiMesh& m, const aiMatrix4x4& world, const std::string& node_name) {
+  void add_mesh(const aiMesh& m, const aiMatrix4x4& world, const std::string& node_name,
+                const aiNode* owner) {
     const auto base = static_cast<int>(scene->positions.size());
     aiMatrix3x3 normal_m(world);
     normal_m.Inverse().Transpose();
@@ -65,6 +78,7 @@ struct Walker {
     }
     const std::string mesh_name = m.mName.length > 0 ? std::string(m.mName.C_Str()) : node_name;
     const int32_t ni = intern(mesh_name);
+    const int32_t ei = element_of(owner);
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines are not surfaces
@@ -73,6 +87,7 @@ struct Walker {
                       base + static_cast<int>(face.mIndices[2]));
       scene->triangles.push_back(tri);
       tri_name.push_back(ni);
+      tri_element.push_back(ei);
       if (want_normals && !m.HasNormals()) {
         // Area-weighted vertex normals for a mesh that has none while others do.
         const Vec3f& a = scene->positions[static_cast<size_t>(tri[0])];
@@ -86,19 +101,23 @@ struct Walker {
         if (scene->normals[v].norm() > 0) scene->normals[v].normalize();
   }
 
-  void walk(const aiNode& node, const aiMatrix4x4& parent) {
+  void walk(const aiNode& node, const aiMatrix4x4& parent, const aiNode* named_ancestor) {
     const aiMatrix4x4 world = parent * node.mTransformation;
     const std::string node_name = node.mName.C_Str();
+    const aiNode* owner =
+        is_anonymous_node_name(node_name) && named_ancestor ? named_ancestor : &node;
     for (unsigned i = 0; i < node.mNumMeshes; ++i)
-      add_mesh(*ai->mMeshes[node.mMeshes[i]], world, node_name);
-    for (unsigned c = 0; c < node.mNumChildren; ++c) walk(*node.mChildren[c], world);
+      add_mesh(*ai->mMeshes[node.mMeshes[i]], world, node_name, owner);
+    for (unsigned c = 0; c < node.mNumChildren; ++c) walk(*node.mChildren[c], world, owner);
   }
 };
 
 }  // namespace
 
 Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
-                       std::vector<int32_t>* triangle_name_index) {
+                       std::vector<int32_t>* triangle_name_index,
+                       std::vector<std::string>* element_names,
+                       std::vector<int32_t>* triangle_element) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), "", "file not found");
   if (fs::is_directory(path, ec)) throw InputError(path.string(), "", "is a folder, not a mesh");
@@ -124,7 +143,7 @@ Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
     w.want_colors |= m.HasVertexColors(0);
     w.want_uvs |= m.HasTextureCoords(0);
   }
-  w.walk(*ai->mRootNode, aiMatrix4x4());
+  w.walk(*ai->mRootNode, aiMatrix4x4(), nullptr);
 
   for (size_t i = 0; i < scene.positions.size(); ++i)
     if (!scene.positions[i].allFinite())
@@ -141,6 +160,8 @@ Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
   scene.triangle_object.assign(scene.triangles.size(), 0);
   if (names) *names = std::move(w.names);
   if (triangle_name_index) *triangle_name_index = std::move(w.tri_name);
+  if (element_names) *element_names = std::move(w.elements);
+  if (triangle_element) *triangle_element = std::move(w.tri_element);
   return scene;
 }
 

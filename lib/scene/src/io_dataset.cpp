@@ -4,6 +4,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -152,6 +153,7 @@ std::vector<fs::path> scenes_from_manifest(const fs::path& dir, const fs::path& 
 }  // namespace
 
 Scene load_scene(const fs::path& path, const LoadOptions& options) {
+  if (options.named_elements) options.named_elements->clear();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), "", "file not found");
   if (is_dir(path)) {
@@ -162,15 +164,25 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
                            " (pass a mesh file, a Replica scene folder, or use a dataset command)");
     return load_replica(folder);
   }
-  std::vector<std::string> names;
-  std::vector<int32_t> tri_names;
-  Scene scene = load_mesh_assimp(path, &names, &tri_names);
+  std::vector<std::string> names, elements;
+  std::vector<int32_t> tri_names, tri_elements;
+  Scene scene = load_mesh_assimp(path, &names, &tri_names, &elements, &tri_elements);
   scene.id = path.stem().string();
   const fs::path sidecar = sidecar_path_for(path);
-  if (is_file(sidecar))
+  if (is_file(sidecar)) {
     apply_sidecar(scene, sidecar, names, tri_names);
-  else if (options.require_semantics)
-    throw InputError(path.string(), "", "no semantic sidecar " + sidecar.string());
+  } else {
+    if (options.objects_from_names) {
+      std::vector<NamedElement> found = objects_from_names(
+          scene, elements, tri_elements,
+          options.name_patterns ? *options.name_patterns : NamePatternTable::builtin());
+      if (options.named_elements) *options.named_elements = std::move(found);
+    }
+    if (options.require_semantics && scene.objects.empty())
+      throw InputError(path.string(), "",
+                       "no semantic sidecar " + sidecar.string() +
+                           " and no node name that the name patterns call an object");
+  }
   scene.validate(path.string());
   return scene;
 }

@@ -7,18 +7,33 @@
 
 namespace beyond {
 
+class NamePatternTable;
+struct NamedElement;
+
 struct LoadOptions {
   bool require_semantics = false;  ///< fail if no semantic annotation is found
+  /// A mesh without a sidecar gets its objects from its node names (name_patterns.hpp), by this
+  /// table (nullptr: the built-in one). Off: every triangle is structure.
+  bool objects_from_names = true;
+  const NamePatternTable* name_patterns = nullptr;
+  /// When set, receives what each named element was taken for (scene-stats --explain); left
+  /// empty for a scene whose objects come from a sidecar or a Replica folder.
+  std::vector<NamedElement>* named_elements = nullptr;
 };
 
 /// Loads a scene from a mesh file or a Replica-layout folder. Throws InputError on bad input.
 Scene load_scene(const fs::path& path, const LoadOptions& options = {});
 
 /// Loads only the geometry through assimp (all meshes flattened, world transforms applied,
-/// triangulated). Object ids are left at 0. mesh_names receives, per triangle, the index into
-/// `names` of the assimp mesh/node name it came from.
+/// triangulated). Object ids are left at 0. triangle_name_index receives, per triangle, the index
+/// into `names` of the assimp mesh (or, for an unnamed mesh, node) name it came from;
+/// triangle_element the index into `element_names` of the element it belongs to: the nearest
+/// node, its own or an ancestor, whose name is not anonymous (is_anonymous_node_name), one entry
+/// per such node.
 Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names = nullptr,
-                       std::vector<int32_t>* triangle_name_index = nullptr);
+                       std::vector<int32_t>* triangle_name_index = nullptr,
+                       std::vector<std::string>* element_names = nullptr,
+                       std::vector<int32_t>* triangle_element = nullptr);
 
 /// Applies a sidecar file to a geometry-only scene (object ids per triangle, tables).
 void apply_sidecar(Scene& scene, const fs::path& sidecar_path,

@@ -1,0 +1,190 @@
+#include <beyond/core/error.hpp>
+#include <beyond/scene/categories.hpp>
+#include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+using namespace beyond;
+
+namespace {
+
+/// The real fixture of issue 12: Debian's assimp-testmodels (`make deps` installs it).
+const fs::path kFzkHaus = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
+
+std::string category_of(const std::string& node) {
+  const NameMatch m = NamePatternTable::builtin().classify(node);
+  return m.kind == NameKind::Object ? m.category : std::string("<") + to_string(m.kind) + ">";
+}
+
+}  // namespace
+
+TEST(NodeNames, IfcNamesSplitIntoClassElementAndGuid) {
+  // The GUID alphabet holds '_' and '$': the element ends 23 characters before the end.
+  NodeName n = parse_node_name("IfcFurnishingElement_Buerostuhl_0_4FBVad5CdPiQPFwm0ZTR");
+  EXPECT_EQ(n.ifc_class, "IfcFurnishingElement");
+  EXPECT_EQ(n.element, "Buerostuhl");  // the GUID is 0_4FBVad5CdPiQPFwm0ZTR
+  n = parse_node_name("IfcFurnishingElement_Waschbecken-1_2aGMqTvDr2Eg3eQpuzXNjm");
+  EXPECT_EQ(n.element, "Waschbecken-1");
+  n = parse_node_name("IfcFurnishingElement_Kuechenschra..._2pk5$TMeTAfP$Cf$5S2PfR");
+  EXPECT_EQ(n.element, "Kuechenschra...");
+  n = parse_node_name("IfcSpace_6_3W$Bbp9oH0XOExV9eOgg$n");
+  EXPECT_EQ(n.ifc_class, "IfcSpace");
+  EXPECT_EQ(n.element, "6");
+  // Not IFC: the whole name is the element.
+  n = parse_node_name("M_Bed-Standard");
+  EXPECT_EQ(n.ifc_class, "");
+  EXPECT_EQ(n.element, "M_Bed-Standard");
+  n = parse_node_name("Iffy_chair");
+  EXPECT_EQ(n.ifc_class, "");
+}
+
+TEST(NodeNames, WordsSplitAtSeparatorsAndCaseAndFoldAccents) {
+  EXPECT_EQ(name_words("M_BedStandard"), (std::vector<std::string>{"m", "bed", "standard"}));
+  EXPECT_EQ(name_words("Waschbecken-1"), (std::vector<std::string>{"waschbecken", "1"}));
+  EXPECT_EQ(name_words("K\xC3\xBC"
+                       "chenschrank"),
+            (std::vector<std::string>{"kuechenschrank"}));
+  EXPECT_EQ(fold_name("Televis\xC3\xA3o Sof\xC3\xA1 Stra\xC3\x9F"
+                      "e"),
+            "televisao sofa strasse");
+  EXPECT_TRUE(is_anonymous_node_name("IfcMappedItem"));
+  EXPECT_TRUE(is_anonymous_node_name("....."));
+  EXPECT_TRUE(is_anonymous_node_name("$RelAggregates"));
+  EXPECT_TRUE(is_anonymous_node_name(""));
+  EXPECT_FALSE(is_anonymous_node_name("IfcDoor_Innentuer-2_0pGAjlJMP3ifYPATVF5xAR"));
+}
+
+TEST(NamePatterns, BuiltinTableNamesFurnitureInEnglishGermanPortugueseAndFrench) {
+  EXPECT_EQ(category_of("IfcFurnishingElement_Doppelbett_3CF666a3P6svf9FiTvqQHX"), "bed");
+  EXPECT_EQ(category_of("IfcFurnishingElement_WC_34CRPiY0z9Lh0Imdh7izir"), "toilet");
+  EXPECT_EQ(category_of("IfcFurnishingElement_Sessel_1mwKshkEb8JAIvCZ34jqx8"), "armchair");
+  EXPECT_EQ(category_of("IfcFurnishingElement_Buerotisch_3Xf76okXb0JeRzkFfHr86j"), "desk");
+  EXPECT_EQ(category_of("IfcFurnishingElement_Kuechenschra..._2pk5$TMeTAfP$Cf$5S2PfR"), "cabinet");
+  EXPECT_EQ(category_of("M_Sofa"), "sofa");
+  EXPECT_EQ(category_of("M_Bed-Standard"), "bed");
+  EXPECT_EQ(category_of("Cadeira_de_jantar"), "chair");
+  EXPECT_EQ(category_of("Vaso_Sanitario"), "toilet");
+  EXPECT_EQ(category_of("Geladeira"), "refrigerator");
+  EXPECT_EQ(category_of("Fauteuil"), "armchair");
+  EXPECT_EQ(category_of("K\xC3\xBChlschrank"), "refrigerator");  // not a cabinet: order matters
+  // A word rule matches whole words only: a bedroom's wall is a wall, not a bed.
+  EXPECT_EQ(category_of("Bedroom_Wall"), "<structure>");
+  // The IFC class decides before any name: a door called "Terrassentuer" is a door; an element
+  // of a structural class is structure whatever its name says.
+  EXPECT_EQ(category_of("IfcDoor_Terrassentuer_1M$gxUrX1Fiwe3P64ww7U5"), "<door>");
+  EXPECT_EQ(category_of("IfcBeam_Sparren-1_0oTQ6V1VbChulreA_hfmUa"), "<structure>");
+  EXPECT_EQ(category_of("IfcSite_Gel\xC3\xA4nde_1Qvf0xqDT4HXo8jI81mHB$"), "<ignore>");
+  // Furniture no name rule knows is a distractor, and a name nothing matches is unmatched.
+  EXPECT_EQ(category_of("IfcFurnishingElement_Gartenzwerg_2a9Ud53In8YgXXromdPV3i"), "furniture");
+  EXPECT_EQ(category_of("Mesh.042"), "<unmatched>");
+}
+
+TEST(NamePatterns, TheRuleThatDecidedIsReported) {
+  const NameMatch m = NamePatternTable::builtin().classify("Doppelbett");
+  EXPECT_EQ(m.rule, "contains \"bett\" (builtin name patterns)");
+  EXPECT_EQ(NamePatternTable::builtin().classify("Mesh.042").rule, "");
+}
+
+TEST(NamePatterns, UserRulesComeFirstAndBadRulesNameTheField) {
+  const json user = json::parse(R"({"format": "beyond-name-patterns/1", "rules": [
+      {"contains": "tisch", "category": "dining table"},
+      {"word": "gartenzwerg", "kind": "ignore"}]})");
+  const NamePatternTable t =
+      NamePatternTable::from_json(user, "mine.json").then(NamePatternTable::builtin());
+  EXPECT_EQ(t.classify("Buerotisch").category, "dining table");
+  EXPECT_EQ(t.classify("Buerotisch").rule, "contains \"tisch\" (mine.json)");
+  EXPECT_EQ(t.classify("Gartenzwerg").kind, NameKind::Ignore);
+  EXPECT_EQ(t.classify("Doppelbett").category, "bed");
+
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"({"format": "beyond-name-patterns/2", "rules": []})", "format"},
+      {R"({"format": "beyond-name-patterns/1", "rules": {}})", "rules"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x"}]})", "rules[0]"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x", "contains": "y",
+          "category": "c"}]})",
+       "rules[0]"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x", "kind": "wall"}]})",
+       "rules[0].kind"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "", "category": "c"}]})",
+       "rules[0].word"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x", "kind": "door",
+          "category": "c"}]})",
+       "rules[0].category"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x", "colour": "c"}]})",
+       "rules[0].colour"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [], "extra": 1})", "extra"},
+  };
+  for (const auto& [text, field] : bad) {
+    try {
+      (void)NamePatternTable::from_json(json::parse(text), "bad.json");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "bad.json");
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  }
+}
+
+TEST(NamePatterns, ObjectsFromNamesGivesOneObjectPerNamedElement) {
+  // Four unit triangles: two of one chair node, one wall, one of a second node with the same
+  // name as the first (a separate element, so a separate object).
+  Scene s;
+  for (int i = 0; i < 4; ++i) {
+    const auto x = static_cast<float>(2 * i);
+    const auto b = static_cast<int>(s.positions.size());
+    s.positions.insert(s.positions.end(), {{x, 0, 0}, {x + 1, 0, 0}, {x, 1, 0}});
+    s.triangles.emplace_back(b, b + 1, b + 2);
+  }
+  const std::vector<std::string> elements = {"Chair", "Wall", "Chair"};
+  const std::vector<int32_t> tri = {0, 0, 1, 2};
+  const auto found = objects_from_names(s, elements, tri, NamePatternTable::builtin());
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_EQ(found[0].object_id, 1);
+  EXPECT_EQ(found[0].triangles, 2u);
+  EXPECT_EQ(found[1].match.kind, NameKind::Structure);
+  EXPECT_EQ(found[1].object_id, 0);
+  EXPECT_EQ(found[2].object_id, 2);
+  EXPECT_EQ(s.triangle_object, (std::vector<int32_t>{1, 1, 0, 2}));
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[0].category, "chair");
+  EXPECT_FLOAT_EQ(s.objects[0].box.lo.x(), 0.f);
+  EXPECT_FLOAT_EQ(s.objects[0].box.hi.x(), 3.f);
+  EXPECT_FLOAT_EQ(s.objects[1].box.lo.x(), 6.f);
+  s.validate("test");
+
+  EXPECT_THROW(objects_from_names(s, elements, {0, 0, 1}, NamePatternTable::builtin()), UsageError);
+  EXPECT_THROW(objects_from_names(s, elements, {0, 0, 1, 3}, NamePatternTable::builtin()),
+               UsageError);
+}
+
+TEST(NamePatterns, FzkHausObjectsComeFromItsOwnNames) {
+  if (!fs::exists(kFzkHaus)) GTEST_SKIP() << kFzkHaus << " missing (Debian's assimp-testmodels)";
+  const Scene s = load_scene(kFzkHaus);
+  std::map<std::string, int> count;
+  for (const SceneObject& o : s.objects) ++count[o.category];
+  // What the model holds (docs/real-buildings.md): each by its German name.
+  EXPECT_EQ(count["bed"], 1);            // Doppelbett
+  EXPECT_EQ(count["toilet"], 1);         // WC
+  EXPECT_EQ(count["chair"], 1);          // Buerostuhl
+  EXPECT_EQ(count["armchair"], 1);       // Sessel
+  EXPECT_EQ(count["desk"], 1);           // Buerotisch
+  EXPECT_EQ(count["cabinet"], 8);        // Kuechenschra...
+  EXPECT_EQ(count["sink"], 2);           // Waschbecken-1, -2 (meshes under IfcMappedItem)
+  EXPECT_EQ(count["bathtub"], 1);        // Badewanne
+  EXPECT_EQ(count["shower"], 2);         // Dusche, Duschwanne
+  EXPECT_EQ(count["fireplace"], 1);      // Kamin
+  EXPECT_EQ(count["gym_equipment"], 2);  // Laufband, Rudermaschine
+  EXPECT_EQ(s.objects.size(), 21u);
+  for (const SceneObject& o : s.objects) EXPECT_FALSE(o.box.empty()) << o.name;
+
+  // Of the thesis' goal classes: bed, toilet and chair (the office chair and the armchair).
+  const CategoryTable goals = CategoryTable::thesis_default();
+  std::set<std::string> present;
+  for (const SceneObject& o : s.objects)
+    if (const GoalCategory* g = goals.goal_of_scene_category(o.category)) present.insert(g->name);
+  EXPECT_EQ(present, (std::set<std::string>{"bed", "chair", "toilet"}));
+}
