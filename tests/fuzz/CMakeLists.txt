@@ -5,6 +5,7 @@
 # ctest runs each target once over its corpus (-runs=0, 30 s per input at most): the regression
 # test of what was found.
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/targets.txt fuzz_targets)  # also read by the Makefile
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/targets.txt)
 set(fuzz_libs_habitat_json beyond::task)
 set(fuzz_libs_habitat_json_gz beyond::task)
 set(fuzz_libs_sidecar beyond::scene)
@@ -15,6 +16,7 @@ set(fuzz_libs_episode_spec beyond::episodes)
 set(fuzz_libs_results beyond::report)
 set(fuzz_libs_thresholds beyond::report)
 set(fuzz_libs_model_card beyond::learn)
+set(fuzz_libs_name_patterns beyond::scene)
 set(fuzz_private_ply ${CMAKE_SOURCE_DIR}/lib/scene/src)
 foreach(name ${fuzz_targets})
   add_executable(fuzz_${name} ${name}.cpp)

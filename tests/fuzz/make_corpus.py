@@ -152,6 +152,30 @@ def model_cards():
             json.dumps(card, indent=1).encode())
 
 
+def name_patterns():
+    # The built-in table in two halves (the whole is over the size limit), and the unit tests'
+    # bad rule files.
+    table = json.loads(read(os.path.join(ROOT, "lib", "scene", "data", "name_patterns.json")))
+    table.pop("description", None)
+    rules = table["rules"]
+    for i, part in enumerate((rules[: len(rules) // 2], rules[len(rules) // 2:])):
+        put("name_patterns", f"seed-builtin-{i}.json", compact(dict(table, rules=part)))
+    fmt = {"format": "beyond-name-patterns/1"}
+    bad = [
+        {"format": "beyond-name-patterns/2", "rules": []},
+        dict(fmt, rules={}),
+        dict(fmt, rules=[{"word": "x"}]),
+        dict(fmt, rules=[{"word": "x", "contains": "y", "category": "c"}]),
+        dict(fmt, rules=[{"word": "x", "kind": "wall"}]),
+        dict(fmt, rules=[{"word": "", "category": "c"}]),
+        dict(fmt, rules=[{"word": "x", "kind": "door", "category": "c"}]),
+        dict(fmt, rules=[{"contains": "tisch", "category": "dining table"},
+                         {"word": "gartenzwerg", "kind": "ignore"}]),
+    ]
+    for i, doc in enumerate(bad):
+        put("name_patterns", f"seed-rules-{i}.json", compact(doc))
+
+
 def main():
     clear()
     habitat()
@@ -166,6 +190,7 @@ def main():
                               "tests/bad_inputs/files/thresholds_*.json"])
     results()
     model_cards()
+    name_patterns()
 
 
 if __name__ == "__main__":
