@@ -48,6 +48,7 @@ std::string explain_text(
                        {"kind", to_string(e.match.kind)},
                        {"category", e.match.category},
                        {"goal", goal_of(e)},
+                       {"from_ancestor", e.from_ancestor},
                        {"object_id", e.object_id},
                        {"triangles", e.triangles},
                        {"rule", e.match.rule}});
@@ -68,7 +69,9 @@ std::string explain_text(
     for (const NamedElement& e : elements)
       t.add_row({e.node, to_string(e.match.kind), e.match.category, goal_of(e),
                  e.object_id ? std::to_string(e.object_id) : "-", std::to_string(e.triangles),
-                 e.match.rule.empty() ? "no rule matched: structure" : e.match.rule});
+                 e.match.rule.empty()      ? "no rule matched: structure"
+                 : e.from_ancestor.empty() ? e.match.rule
+                                           : e.match.rule + ", from " + e.from_ancestor});
     text += t.markdown() + "\n";
   }
   return text;

@@ -139,7 +139,7 @@ TEST(CliEpisodes, SceneStatsTakesARealIfcHousesObjectsFromItsNamesAndExplainsThe
   EXPECT_EQ(bed["kind"], "object");
   EXPECT_EQ(bed["category"], "bed");
   EXPECT_EQ(bed["goal"], "bed");
-  EXPECT_EQ(bed["rule"], "contains \"bett\" (builtin name patterns)");
+  EXPECT_EQ(bed["rule"], "suffix \"bett\" (builtin name patterns)");
   EXPECT_GT(bed["triangles"].get<int>(), 0);
   EXPECT_EQ(by_element.at("IfcFurnishingElement_WC")["goal"], "toilet");
   EXPECT_EQ(by_element.at("IfcDoor_Haustuer")["kind"], "door");
@@ -148,7 +148,7 @@ TEST(CliEpisodes, SceneStatsTakesARealIfcHousesObjectsFromItsNamesAndExplainsThe
   // The user's rules come first: here the desk counts as a dining table.
   const fs::path mine = work() / "my_patterns.json";
   write_file_atomic(mine, R"({"format": "beyond-name-patterns/1",
-                              "rules": [{"contains": "tisch", "category": "dining table"}]})");
+                              "rules": [{"suffix": "buerotisch", "category": "dining table"}]})");
   const CliResult with =
       run("scene-stats --json --no-nav --scenes " + house + " --name-patterns " + mine.string());
   ASSERT_EQ(with.rc, 0) << with.err;

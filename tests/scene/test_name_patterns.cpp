@@ -20,6 +20,18 @@ std::string category_of(const std::string& node) {
   return m.kind == NameKind::Object ? m.category : std::string("<") + to_string(m.kind) + ">";
 }
 
+/// n unit right triangles in the z = 0 plane, triangle i with its corner at x = 2i.
+Scene unit_triangles(int n) {
+  Scene s;
+  for (int i = 0; i < n; ++i) {
+    const auto x = static_cast<float>(2 * i);
+    const auto b = static_cast<int>(s.positions.size());
+    s.positions.insert(s.positions.end(), {{x, 0, 0}, {x + 1, 0, 0}, {x, 1, 0}});
+    s.triangles.emplace_back(b, b + 1, b + 2);
+  }
+  return s;
+}
+
 }  // namespace
 
 TEST(NodeNames, IfcNamesSplitIntoClassElementAndGuid) {
@@ -40,11 +52,22 @@ TEST(NodeNames, IfcNamesSplitIntoClassElementAndGuid) {
   EXPECT_EQ(n.element, "M_Bed-Standard");
   n = parse_node_name("Iffy_chair");
   EXPECT_EQ(n.ifc_class, "");
+  // A GUID starts with 0-3, and only IFC names carry one: a 22-letter word stays the element.
+  n = parse_node_name("IfcFurnishingElement_Kuechenschrankoberteil");
+  EXPECT_EQ(n.element, "Kuechenschrankoberteil");
+  n = parse_node_name("M_Chair_0123456789abcdefghijkl");
+  EXPECT_EQ(n.element, "M_Chair_0123456789abcdefghijkl");
 }
 
 TEST(NodeNames, WordsSplitAtSeparatorsAndCaseAndFoldAccents) {
   EXPECT_EQ(name_words("M_BedStandard"), (std::vector<std::string>{"m", "bed", "standard"}));
   EXPECT_EQ(name_words("Waschbecken-1"), (std::vector<std::string>{"waschbecken", "1"}));
+  EXPECT_EQ(name_words("Chair01"), (std::vector<std::string>{"chair", "01"}));
+  // No-break space, en dash and the ellipsis character separate words too.
+  EXPECT_EQ(name_words("Sofa\xC2\xA0"
+                       "Bed\xE2\x80\x93"
+                       "Lamp\xE2\x80\xA6"),
+            (std::vector<std::string>{"sofa", "bed", "lamp"}));
   EXPECT_EQ(name_words("K\xC3\xBC"
                        "chenschrank"),
             (std::vector<std::string>{"kuechenschrank"}));
@@ -59,46 +82,74 @@ TEST(NodeNames, WordsSplitAtSeparatorsAndCaseAndFoldAccents) {
 }
 
 TEST(NamePatterns, BuiltinTableNamesFurnitureInEnglishGermanPortugueseAndFrench) {
-  EXPECT_EQ(category_of("IfcFurnishingElement_Doppelbett_3CF666a3P6svf9FiTvqQHX"), "bed");
-  EXPECT_EQ(category_of("IfcFurnishingElement_WC_34CRPiY0z9Lh0Imdh7izir"), "toilet");
-  EXPECT_EQ(category_of("IfcFurnishingElement_Sessel_1mwKshkEb8JAIvCZ34jqx8"), "armchair");
-  EXPECT_EQ(category_of("IfcFurnishingElement_Buerotisch_3Xf76okXb0JeRzkFfHr86j"), "desk");
-  EXPECT_EQ(category_of("IfcFurnishingElement_Kuechenschra..._2pk5$TMeTAfP$Cf$5S2PfR"), "cabinet");
-  EXPECT_EQ(category_of("M_Sofa"), "sofa");
-  EXPECT_EQ(category_of("M_Bed-Standard"), "bed");
-  EXPECT_EQ(category_of("Cadeira_de_jantar"), "chair");
-  EXPECT_EQ(category_of("Vaso_Sanitario"), "toilet");
-  EXPECT_EQ(category_of("Geladeira"), "refrigerator");
-  EXPECT_EQ(category_of("Fauteuil"), "armchair");
-  EXPECT_EQ(category_of("K\xC3\xBChlschrank"), "refrigerator");  // not a cabinet: order matters
-  // A word rule matches whole words only: a bedroom's wall is a wall, not a bed.
-  EXPECT_EQ(category_of("Bedroom_Wall"), "<structure>");
-  // The IFC class decides before any name: a door called "Terrassentuer" is a door; an element
-  // of a structural class is structure whatever its name says.
-  EXPECT_EQ(category_of("IfcDoor_Terrassentuer_1M$gxUrX1Fiwe3P64ww7U5"), "<door>");
-  EXPECT_EQ(category_of("IfcBeam_Sparren-1_0oTQ6V1VbChulreA_hfmUa"), "<structure>");
-  EXPECT_EQ(category_of("IfcSite_Gel\xC3\xA4nde_1Qvf0xqDT4HXo8jI81mHB$"), "<ignore>");
-  // Furniture no name rule knows is a distractor, and a name nothing matches is unmatched.
-  EXPECT_EQ(category_of("IfcFurnishingElement_Gartenzwerg_2a9Ud53In8YgXXromdPV3i"), "furniture");
-  EXPECT_EQ(category_of("Mesh.042"), "<unmatched>");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"IfcFurnishingElement_Doppelbett_3CF666a3P6svf9FiTvqQHX", "bed"},
+      {"IfcFurnishingElement_WC_34CRPiY0z9Lh0Imdh7izir", "toilet"},
+      {"IfcFurnishingElement_Sessel_1mwKshkEb8JAIvCZ34jqx8", "armchair"},
+      {"IfcFurnishingElement_Buerotisch_3Xf76okXb0JeRzkFfHr86j", "desk"},
+      {"IfcFurnishingElement_Kuechenschra..._2pk5$TMeTAfP$Cf$5S2PfR", "cabinet"},
+      {"M_Sofa", "sofa"},
+      {"M_Bed-Standard", "bed"},
+      {"Chair01", "chair"},
+      {"Cadeira_de_jantar", "chair"},
+      {"Vaso_Sanitario", "toilet"},
+      {"Geladeira", "refrigerator"},
+      {"Fauteuil", "armchair"},
+      {"KuehlSchrank", "refrigerator"},  // whole words run together
+      // The match that ends latest is the head noun, and wins.
+      {"Floor_Lamp", "lamp"},
+      {"Wall_Cabinet", "cabinet"},
+      {"Table_Lamp", "lamp"},
+      {"Tischlampe", "lamp"},
+      {"Fernsehschrank", "cabinet"},
+      {"TV_Stand", "stand"},
+      {"Toilet_Paper", "paper"},
+      {"K\xC3\xBChlschrank", "refrigerator"},  // same end as schrank: the longer match
+      {"Waschtisch", "sink"},
+      {"Nachttisch", "nightstand"},
+      {"Couchtisch", "coffee table"},
+      {"Bedroom_Wall", "<structure>"},  // a word rule takes whole words only: no bed here
+      {"Sofa_Tuerkis", "sofa"},         // a door is a word ending in -tuer, not any "tuer"
+      {"Mantis_Chair", "chair"},        // contains does not run across a word's inside
+      // The IFC class decides before any name, except the fallback classes.
+      {"IfcDoor_Terrassentuer_1M$gxUrX1Fiwe3P64ww7U5", "<door>"},
+      {"IfcBeam_Sparren-1_0oTQ6V1VbChulreA_hfmUa", "<structure>"},
+      {"IfcSite_Gel\xC3\xA4nde_1Qvf0xqDT4HXo8jI81mHB$", "<ignore>"},
+      {"IfcBuildingElementProxy_Bett_3CF666a3P6svf9FiTvqQHX", "bed"},
+      {"IfcBuildingElementProxy_Kiste_3CF666a3P6svf9FiTvqQHX", "<structure>"},
+      // Furniture no name rule knows is a distractor, and a name nothing matches is unmatched.
+      {"IfcFurnishingElement_Gartenzwerg_2a9Ud53In8YgXXromdPV3i", "furniture"},
+      {"Mesh.042", "<unmatched>"},
+  };
+  for (const auto& [node, category] : cases) EXPECT_EQ(category_of(node), category) << node;
 }
 
 TEST(NamePatterns, TheRuleThatDecidedIsReported) {
   const NameMatch m = NamePatternTable::builtin().classify("Doppelbett");
-  EXPECT_EQ(m.rule, "contains \"bett\" (builtin name patterns)");
+  EXPECT_EQ(m.rule, "suffix \"bett\" (builtin name patterns)");
   EXPECT_EQ(NamePatternTable::builtin().classify("Mesh.042").rule, "");
 }
 
 TEST(NamePatterns, UserRulesComeFirstAndBadRulesNameTheField) {
   const json user = json::parse(R"({"format": "beyond-name-patterns/1", "rules": [
-      {"contains": "tisch", "category": "dining table"},
+      {"suffix": "tisch", "category": "dining table"},
       {"word": "gartenzwerg", "kind": "ignore"}]})");
   const NamePatternTable t =
       NamePatternTable::from_json(user, "mine.json").then(NamePatternTable::builtin());
-  EXPECT_EQ(t.classify("Buerotisch").category, "dining table");
-  EXPECT_EQ(t.classify("Buerotisch").rule, "contains \"tisch\" (mine.json)");
+  // An exact tie with a built-in rule goes to the user's; a longer built-in match is more
+  // specific and still wins (Buerotisch stays a desk until the user names it).
+  EXPECT_EQ(t.classify("Esstisch").category, "dining table");
+  EXPECT_EQ(t.classify("Esstisch").rule, "suffix \"tisch\" (mine.json)");
+  EXPECT_EQ(t.classify("Buerotisch").category, "desk");
   EXPECT_EQ(t.classify("Gartenzwerg").kind, NameKind::Ignore);
   EXPECT_EQ(t.classify("Doppelbett").category, "bed");
+  const json desk = json::parse(R"({"format": "beyond-name-patterns/1", "rules": [
+      {"suffix": "Buerotisch", "category": "dining table"}]})");
+  EXPECT_EQ(NamePatternTable::from_json(desk, "mine.json")
+                .then(NamePatternTable::builtin())
+                .classify("IfcFurnishingElement_Buerotisch_3Xf76okXb0JeRzkFfHr86j")
+                .category,
+            "dining table");
 
   const std::vector<std::pair<std::string, std::string>> bad = {
       {R"({"format": "beyond-name-patterns/2", "rules": []})", "format"},
@@ -117,6 +168,12 @@ TEST(NamePatterns, UserRulesComeFirstAndBadRulesNameTheField) {
       {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x", "colour": "c"}]})",
        "rules[0].colour"},
       {R"({"format": "beyond-name-patterns/1", "rules": [], "extra": 1})", "extra"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "coffee table",
+          "category": "c"}]})",
+       "rules[0].word"},
+      {R"({"format": "beyond-name-patterns/1", "rules": [{"word": "x", "category": "c",
+          "fallback": true}]})",
+       "rules[0].fallback"},
   };
   for (const auto& [text, field] : bad) {
     try {
@@ -132,16 +189,10 @@ TEST(NamePatterns, UserRulesComeFirstAndBadRulesNameTheField) {
 TEST(NamePatterns, ObjectsFromNamesGivesOneObjectPerNamedElement) {
   // Four unit triangles: two of one chair node, one wall, one of a second node with the same
   // name as the first (a separate element, so a separate object).
-  Scene s;
-  for (int i = 0; i < 4; ++i) {
-    const auto x = static_cast<float>(2 * i);
-    const auto b = static_cast<int>(s.positions.size());
-    s.positions.insert(s.positions.end(), {{x, 0, 0}, {x + 1, 0, 0}, {x, 1, 0}});
-    s.triangles.emplace_back(b, b + 1, b + 2);
-  }
+  Scene s = unit_triangles(4);
   const std::vector<std::string> elements = {"Chair", "Wall", "Chair"};
   const std::vector<int32_t> tri = {0, 0, 1, 2};
-  const auto found = objects_from_names(s, elements, tri, NamePatternTable::builtin());
+  const auto found = objects_from_names(s, elements, {}, tri, NamePatternTable::builtin());
   ASSERT_EQ(found.size(), 3u);
   EXPECT_EQ(found[0].object_id, 1);
   EXPECT_EQ(found[0].triangles, 2u);
@@ -156,8 +207,29 @@ TEST(NamePatterns, ObjectsFromNamesGivesOneObjectPerNamedElement) {
   EXPECT_FLOAT_EQ(s.objects[1].box.lo.x(), 6.f);
   s.validate("test");
 
-  EXPECT_THROW(objects_from_names(s, elements, {0, 0, 1}, NamePatternTable::builtin()), UsageError);
-  EXPECT_THROW(objects_from_names(s, elements, {0, 0, 1, 3}, NamePatternTable::builtin()),
+  EXPECT_THROW(objects_from_names(s, elements, {}, {0, 0, 1}, NamePatternTable::builtin()),
+               UsageError);
+  EXPECT_THROW(objects_from_names(s, elements, {}, {0, 0, 1, 3}, NamePatternTable::builtin()),
+               UsageError);
+}
+
+TEST(NamePatterns, PartsWithNamesOfTheirOwnBelongToTheObjectAboveThem) {
+  // Chair_1 > {Object_4, Leg.001}: both parts are the one chair. A wall's unnamed-looking child
+  // stays unmatched: only an Object ancestor lends its match.
+  Scene s = unit_triangles(3);
+  const std::vector<std::string> elements = {"Chair_1", "Object_4", "Leg.001", "Wall", "Object_9"};
+  const std::vector<int32_t> parent = {-1, 0, 0, -1, 3};
+  const auto found =
+      objects_from_names(s, elements, parent, {1, 2, 4}, NamePatternTable::builtin());
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_EQ(found[0].from_ancestor, "Chair_1");
+  EXPECT_EQ(found[0].object_id, 1);
+  EXPECT_EQ(found[1].object_id, 1);
+  EXPECT_EQ(found[2].match.kind, NameKind::Unmatched);
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_EQ(s.objects[0].name, "Chair_1");
+  EXPECT_EQ(s.triangle_object, (std::vector<int32_t>{1, 1, 0}));
+  EXPECT_THROW(objects_from_names(s, elements, {-1, 0}, {1, 2, 4}, NamePatternTable::builtin()),
                UsageError);
 }
 

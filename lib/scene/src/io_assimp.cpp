@@ -22,15 +22,24 @@ struct Walker {
   std::unordered_map<std::string, int32_t> name_index;
   std::vector<int32_t> tri_name;
   // The element each triangle belongs to: the nearest node, the mesh's own or an ancestor, whose
-  // name is not anonymous (one element per node, even when two nodes share a name).
+  // name is not anonymous (one element per node, even when two nodes share a name), and each
+  // element's nearest such ancestor (-1: none), added as elements of their own as needed.
   std::vector<std::string> elements;
+  std::vector<int32_t> element_parent;
   std::unordered_map<const aiNode*, int32_t> element_index;
+  std::unordered_map<const aiNode*, const aiNode*> named_parent;  // owner -> its named ancestor
   std::vector<int32_t> tri_element;
 
   int32_t element_of(const aiNode* owner) {
-    const auto [it, fresh] = element_index.emplace(owner, static_cast<int32_t>(elements.size()));
-    if (fresh) elements.emplace_back(owner ? owner->mName.C_Str() : "");
-    return it->second;
+    const auto it = element_index.find(owner);
+    if (it != element_index.end()) return it->second;
+    const auto up = named_parent.find(owner);
+    const int32_t parent = up != named_parent.end() && up->second ? element_of(up->second) : -1;
+    const auto index = static_cast<int32_t>(elements.size());
+    element_index.emplace(owner, index);
+    elements.emplace_back(owner ? owner->mName.C_Str() : "");
+    element_parent.push_back(parent);
+    return index;
   }
 
   int32_t intern(const std::string& name) {
@@ -106,6 +115,7 @@ struct Walker {
     const std::string node_name = node.mName.C_Str();
     const aiNode* owner =
         is_anonymous_node_name(node_name) && named_ancestor ? named_ancestor : &node;
+    if (owner == &node) named_parent.emplace(&node, named_ancestor);
     for (unsigned i = 0; i < node.mNumMeshes; ++i)
       add_mesh(*ai->mMeshes[node.mMeshes[i]], world, node_name, owner);
     for (unsigned c = 0; c < node.mNumChildren; ++c) walk(*node.mChildren[c], world, owner);
@@ -117,7 +127,8 @@ struct Walker {
 Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
                        std::vector<int32_t>* triangle_name_index,
                        std::vector<std::string>* element_names,
-                       std::vector<int32_t>* triangle_element) {
+                       std::vector<int32_t>* triangle_element,
+                       std::vector<int32_t>* element_parent) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), "", "file not found");
   if (fs::is_directory(path, ec)) throw InputError(path.string(), "", "is a folder, not a mesh");
@@ -162,6 +173,7 @@ Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
   if (triangle_name_index) *triangle_name_index = std::move(w.tri_name);
   if (element_names) *element_names = std::move(w.elements);
   if (triangle_element) *triangle_element = std::move(w.tri_element);
+  if (element_parent) *element_parent = std::move(w.element_parent);
   return scene;
 }
 

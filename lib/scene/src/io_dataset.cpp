@@ -165,8 +165,9 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
     return load_replica(folder);
   }
   std::vector<std::string> names, elements;
-  std::vector<int32_t> tri_names, tri_elements;
-  Scene scene = load_mesh_assimp(path, &names, &tri_names, &elements, &tri_elements);
+  std::vector<int32_t> tri_names, tri_elements, element_parents;
+  Scene scene =
+      load_mesh_assimp(path, &names, &tri_names, &elements, &tri_elements, &element_parents);
   scene.id = path.stem().string();
   const fs::path sidecar = sidecar_path_for(path);
   if (is_file(sidecar)) {
@@ -174,7 +175,7 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
   } else {
     if (options.objects_from_names) {
       std::vector<NamedElement> found = objects_from_names(
-          scene, elements, tri_elements,
+          scene, elements, element_parents, tri_elements,
           options.name_patterns ? *options.name_patterns : NamePatternTable::builtin());
       if (options.named_elements) *options.named_elements = std::move(found);
     }

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <map>
-#include <set>
+#include <optional>
+#include <tuple>
 
 namespace beyond {
 
@@ -45,9 +45,9 @@ std::string lower_ascii(std::string s) {
   return s;
 }
 
-/// IFC GUIDs are 22 characters of 0-9 A-Z a-z _ $.
+/// IFC GUIDs are 22 characters of 0-9 A-Z a-z _ $, the first 0-3 (it carries two bits).
 bool is_ifc_guid(const std::string& s) {
-  if (s.size() != 22) return false;
+  if (s.size() != 22 || s[0] < '0' || s[0] > '3') return false;
   return std::all_of(s.begin(), s.end(), [](char ch) {
     const auto c = static_cast<unsigned char>(ch);
     return ascii_alnum(c) || c == '_' || c == '$';
@@ -67,16 +67,6 @@ const char* fold_latin1(unsigned i) {
       // U+00F0..U+00FF: ð ñ ò ó ô õ ö ÷ ø ù ú û ü ý þ ÿ
       "d", "n", "o", "o", "o", "o", "oe", nullptr, "oe", "u", "u", "u", "ue", "y", nullptr, "y"};
   return i < 64 ? table[i] : nullptr;
-}
-
-/// Words joined by `sep`.
-std::string join(const std::vector<std::string>& words, const char* sep) {
-  std::string out;
-  for (size_t i = 0; i < words.size(); ++i) {
-    if (i) out += sep;
-    out += words[i];
-  }
-  return out;
 }
 
 NameKind parse_kind(const JsonField& f) {
@@ -104,7 +94,7 @@ NodeName parse_node_name(const std::string& name) {
     rest = us == std::string::npos ? std::string() : name.substr(us + 1);
   }
   // A trailing _<GUID>; the GUID alphabet has '_' in it, so it is the last 22 characters.
-  if (rest.size() >= 23 && rest[rest.size() - 23] == '_' &&
+  if (ifc && rest.size() >= 23 && rest[rest.size() - 23] == '_' &&
       is_ifc_guid(rest.substr(rest.size() - 22)))
     rest.resize(rest.size() - 23);
   else if (ifc && is_ifc_guid(rest))
@@ -144,17 +134,34 @@ std::vector<std::string> name_words(const std::string& element) {
     if (!cur.empty()) words.push_back(fold_name(cur));
     cur.clear();
   };
-  unsigned char prev = 0;
-  for (const char ch : element) {
-    const auto c = static_cast<unsigned char>(ch);
-    const bool letter = c >= 0x80 || ascii_alnum(c);
-    if (!letter) {
+  enum class Last { None, Lower, Upper, Digit } last = Last::None;
+  const size_t n = element.size();
+  for (size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(element[i]);
+    const auto next = [&](size_t k) {
+      return i + k < n ? static_cast<unsigned char>(element[i + k]) : 0;
+    };
+    // Separators outside ASCII: no-break space, x and ÷, and U+2000..U+206F (dashes, ellipsis).
+    size_t sep = 0;
+    if ((c == 0xC2 && next(1) == 0xA0) || (c == 0xC3 && (next(1) == 0x97 || next(1) == 0xB7)))
+      sep = 2;
+    else if (c == 0xE2 && (next(1) == 0x80 || next(1) == 0x81))
+      sep = 3;
+    if (sep || (c < 0x80 && !ascii_alnum(c))) {
       flush();
-    } else {
-      if (ascii_upper(c) && ascii_lower(prev)) flush();
-      cur += ch;
+      last = Last::None;
+      i += sep ? sep - 1 : 0;
+      continue;
     }
-    prev = c;
+    const Last kind = c >= 0x80 || ascii_lower(c) ? Last::Lower  // accented letters: lower case
+                      : ascii_upper(c)            ? Last::Upper
+                                                  : Last::Digit;
+    // A word ends where lower case turns upper, and between letters and digits.
+    if ((kind == Last::Upper && last == Last::Lower) ||
+        ((kind == Last::Digit) != (last == Last::Digit) && last != Last::None))
+      flush();
+    cur += static_cast<char>(c);
+    last = kind;
   }
   flush();
   return words;
@@ -189,21 +196,32 @@ NamePatternTable NamePatternTable::from_json(const json& j, const std::string& s
     int ons = 0;
     for (const auto& [key, value] : r.value().items()) {
       (void)value;
-      if (key == "ifc_class" || key == "word" || key == "contains") {
+      if (key == "ifc_class" || key == "word" || key == "suffix" || key == "contains") {
         ++ons;
         rule.on = key == "ifc_class" ? Rule::On::IfcClass
                   : key == "word"    ? Rule::On::Word
+                  : key == "suffix"  ? Rule::On::Suffix
                                      : Rule::On::Contains;
         const std::string text = r[key].as_string();
-        if (text.empty()) r[key].fail("is empty");
-        rule.text = rule.on == Rule::On::IfcClass ? lower_ascii(text) : fold_name(text);
         rule.written = text;
-      } else if (key != "kind" && key != "category" && key != "why") {
+        if (rule.on == Rule::On::IfcClass) {
+          rule.text = lower_ascii(text);
+        } else {
+          // Folded like names: a rule's words must be words of a name.
+          const std::vector<std::string> w = name_words(text);
+          if (rule.on != Rule::On::Contains && w.size() > 1)
+            r[key].fail("\"" + text + "\" is " + std::to_string(w.size()) +
+                        " words (a word or suffix rule matches one word; use contains)");
+          for (const std::string& part : w) rule.text += part;
+        }
+        if (rule.text.empty()) r[key].fail("is empty");
+      } else if (key != "kind" && key != "category" && key != "why" && key != "fallback") {
         r[key].fail(
-            "unknown key (expected one of: ifc_class, word, contains, kind, category, why)");
+            "unknown key (expected one of: ifc_class, word, suffix, contains, kind, category, "
+            "fallback, why)");
       }
     }
-    if (ons != 1) r.fail("needs exactly one of ifc_class, word, contains");
+    if (ons != 1) r.fail("needs exactly one of ifc_class, word, suffix, contains");
     rule.kind = r.has("kind") ? parse_kind(r["kind"]) : NameKind::Object;
     if (rule.kind == NameKind::Object) {
       if (!r.has("category")) r.fail("an object rule needs a category");
@@ -212,6 +230,11 @@ NamePatternTable NamePatternTable::from_json(const json& j, const std::string& s
     } else if (r.has("category")) {
       r["category"].fail("only an object rule has a category");
     }
+    if (r.has("fallback")) {
+      if (rule.on != Rule::On::IfcClass) r["fallback"].fail("only an ifc_class rule is a fallback");
+      rule.fallback = r["fallback"].as_bool();
+    }
+    if (r.has("why")) (void)r["why"].as_string();
     t.rules_.push_back(std::move(rule));
   }
   return t;
@@ -237,68 +260,134 @@ NameMatch NamePatternTable::classify(const std::string& node_name) const {
   const NodeName parts = parse_node_name(node_name);
   const std::string cls = lower_ascii(parts.ifc_class);
   const std::vector<std::string> words = name_words(parts.element);
-  const std::string spaced = join(words, " "), packed = join(words, "");
-  for (const Rule& r : rules_) {
-    bool hit = false;
-    const char* on = "";
-    switch (r.on) {
-      case Rule::On::IfcClass:
-        hit = !cls.empty() && cls == r.text;
-        on = "ifc_class";
-        break;
-      case Rule::On::Word:
-        hit = std::find(words.begin(), words.end(), r.text) != words.end();
-        on = "word";
-        break;
-      case Rule::On::Contains: {
-        std::string unspaced = r.text;
-        unspaced.erase(std::remove(unspaced.begin(), unspaced.end(), ' '), unspaced.end());
-        hit =
-            spaced.find(r.text) != std::string::npos || packed.find(unspaced) != std::string::npos;
-        on = "contains";
-        break;
+  auto described = [](const Rule& r) {
+    static const char* const on[] = {"ifc_class", "word", "suffix", "contains"};
+    return NameMatch{
+        r.kind, r.category,
+        std::string(on[static_cast<int>(r.on)]) + " \"" + r.written + "\" (" + r.source + ")"};
+  };
+  for (const Rule& r : rules_)  // tier 1
+    if (r.on == Rule::On::IfcClass && !r.fallback && !cls.empty() && cls == r.text)
+      return described(r);
+
+  // Tier 2: where a rule's latest match ends, as (word index, end within the word), and its length.
+  using End = std::tuple<int, size_t, size_t>;
+  auto latest_end = [&](const Rule& r) -> std::optional<End> {
+    std::optional<End> best;
+    const size_t len = r.text.size();
+    for (size_t k = 0; k < words.size(); ++k) {
+      const std::string& w = words[k];
+      std::optional<End> here;
+      if (r.on == Rule::On::Word && w == r.text) here = End(static_cast<int>(k), w.size(), len);
+      if (r.on == Rule::On::Suffix) {
+        // The end of this word, or of whole words run together ending with it (Kuehl + Schrank).
+        std::string run = w;
+        for (size_t first = k; first > 0 && run.size() < len;) run = words[--first] + run;
+        if (run.size() >= len && run.compare(run.size() - len, len, r.text) == 0)
+          here = End(static_cast<int>(k), w.size(), len);
       }
+      if (r.on == Rule::On::Contains) {
+        const size_t at = w.rfind(r.text);
+        if (at != std::string::npos) here = End(static_cast<int>(k), at + len, len);
+        // Whole consecutive words run together, ending with this one.
+        std::string run = w;
+        for (size_t first = k; first > 0 && run.size() < len;) {
+          --first;
+          run = words[first] + run;
+          if (run == r.text) here = End(static_cast<int>(k), w.size(), len);
+        }
+      }
+      if (here) best = here;
     }
-    if (hit)
-      return {r.kind, r.category, std::string(on) + " \"" + r.written + "\" (" + r.source + ")"};
+    return best;
+  };
+  const Rule* winner = nullptr;
+  End winner_end{-1, 0, 0};
+  for (const Rule& r : rules_) {
+    if (r.on == Rule::On::IfcClass) continue;
+    const std::optional<End> e = latest_end(r);
+    if (e && (!winner || *e > winner_end)) {  // ties keep the earlier rule
+      winner = &r;
+      winner_end = *e;
+    }
   }
+  if (winner) return described(*winner);
+
+  for (const Rule& r : rules_)  // tier 3
+    if (r.on == Rule::On::IfcClass && r.fallback && !cls.empty() && cls == r.text)
+      return described(r);
   return {};
 }
 
 std::vector<NamedElement> objects_from_names(Scene& scene,
                                              const std::vector<std::string>& element_names,
+                                             const std::vector<int32_t>& element_parent,
                                              const std::vector<int32_t>& triangle_element,
                                              const NamePatternTable& table) {
+  const size_t n = element_names.size();
   if (triangle_element.size() != scene.triangles.size())
     throw UsageError("objects_from_names: " + std::to_string(triangle_element.size()) +
                      " element indices for " + std::to_string(scene.triangles.size()) +
                      " triangles");
+  if (!element_parent.empty() && element_parent.size() != n)
+    throw UsageError("objects_from_names: " + std::to_string(element_parent.size()) +
+                     " parents for " + std::to_string(n) + " elements");
+  // Each element's own match, and the element that decides it: itself, or for an unmatched one
+  // its nearest ancestor that is an Object.
+  std::vector<NameMatch> own(n);
+  std::vector<char> done(n, 0);
+  auto match_of = [&](size_t e) -> const NameMatch& {
+    if (!done[e]) {
+      own[e] = table.classify(element_names[e]);
+      done[e] = 1;
+    }
+    return own[e];
+  };
+  auto decider = [&](size_t e) {
+    if (match_of(e).kind != NameKind::Unmatched || element_parent.empty()) return e;
+    size_t steps = 0;
+    for (int32_t p = element_parent[e]; p >= 0 && steps <= n;
+         p = element_parent[static_cast<size_t>(p)], ++steps) {
+      if (static_cast<size_t>(p) >= n)
+        throw UsageError("objects_from_names: element " + std::to_string(e) + " has a bad parent");
+      if (match_of(static_cast<size_t>(p)).kind == NameKind::Object) return static_cast<size_t>(p);
+    }
+    return e;
+  };
+
   std::vector<NamedElement> elements;
-  std::vector<int> slot(element_names.size(), -1);  // element index -> position in `elements`
+  std::vector<int> slot(n, -1);       // element -> position in `elements`
+  std::vector<int> object_of(n, -1);  // deciding element -> object id
   scene.objects.clear();
   scene.triangle_object.assign(scene.triangles.size(), 0);
   int next_id = 1;
   for (size_t t = 0; t < triangle_element.size(); ++t) {
     const int32_t e = triangle_element[t];
-    if (e < 0 || static_cast<size_t>(e) >= element_names.size())
+    if (e < 0 || static_cast<size_t>(e) >= n)
       throw UsageError("objects_from_names: triangle " + std::to_string(t) +
                        " has no element name");
-    if (slot[static_cast<size_t>(e)] < 0) {
-      slot[static_cast<size_t>(e)] = static_cast<int>(elements.size());
+    const auto ue = static_cast<size_t>(e);
+    if (slot[ue] < 0) {
+      slot[ue] = static_cast<int>(elements.size());
       NamedElement el;
-      el.node = element_names[static_cast<size_t>(e)];
-      el.match = table.classify(el.node);
+      el.node = element_names[ue];
+      const size_t d = decider(ue);
+      el.match = match_of(d);
+      if (d != ue) el.from_ancestor = element_names[d];
       if (el.match.kind == NameKind::Object) {
-        el.object_id = next_id++;
-        SceneObject o;
-        o.id = el.object_id;
-        o.category = el.match.category;
-        o.name = el.node;
-        scene.objects.push_back(std::move(o));
+        if (object_of[d] < 0) {
+          object_of[d] = next_id++;
+          SceneObject o;
+          o.id = object_of[d];
+          o.category = el.match.category;
+          o.name = element_names[d];
+          scene.objects.push_back(std::move(o));
+        }
+        el.object_id = object_of[d];
       }
       elements.push_back(std::move(el));
     }
-    NamedElement& el = elements[static_cast<size_t>(slot[static_cast<size_t>(e)])];
+    NamedElement& el = elements[static_cast<size_t>(slot[ue])];
     ++el.triangles;
     scene.triangle_object[t] = el.object_id;
   }

@@ -29,11 +29,12 @@ Scene load_scene(const fs::path& path, const LoadOptions& options = {});
 /// into `names` of the assimp mesh (or, for an unnamed mesh, node) name it came from;
 /// triangle_element the index into `element_names` of the element it belongs to: the nearest
 /// node, its own or an ancestor, whose name is not anonymous (is_anonymous_node_name), one entry
-/// per such node.
+/// per such node; element_parent each element's nearest such ancestor (an element too), or -1.
 Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names = nullptr,
                        std::vector<int32_t>* triangle_name_index = nullptr,
                        std::vector<std::string>* element_names = nullptr,
-                       std::vector<int32_t>* triangle_element = nullptr);
+                       std::vector<int32_t>* triangle_element = nullptr,
+                       std::vector<int32_t>* element_parent = nullptr);
 
 /// Applies a sidecar file to a geometry-only scene (object ids per triangle, tables).
 void apply_sidecar(Scene& scene, const fs::path& sidecar_path,

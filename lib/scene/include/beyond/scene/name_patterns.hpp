@@ -15,8 +15,8 @@ namespace beyond {
 enum class NameKind {
   Object,     ///< an object of `category` (a goal class or a distractor, by the category table)
   Structure,  ///< walls, slabs, windows, stairs: object id 0
-  Door,       ///< a door leaf: structure, which `--doors open` may remove
-  Ignore,     ///< not part of the walkable or visible building (terrain, voids, room volumes)
+  Door,       ///< a door leaf: structure for now (a later `--doors open` is to remove it)
+  Ignore,     ///< terrain, voids, room volumes: structure for now (later left out of the floor)
   Unmatched,  ///< no rule matched: structure
 };
 
@@ -34,8 +34,10 @@ NodeName parse_node_name(const std::string& name);
 /// ß -> ss, other Latin-1 accents dropped: é -> e, ã -> a, ç -> c).
 std::string fold_name(const std::string& text);
 
-/// The words of an element name: split at anything not a letter or digit and where lower case
-/// turns upper (`M_BedStandard` -> m, bed, standard), then folded.
+/// The words of an element name: split at anything not a letter or digit (Latin-1 signs,
+/// no-break spaces and general punctuation such as dashes and the ellipsis included), where lower
+/// case turns upper and between letters and digits (`M_BedStandard01` -> m, bed, standard, 01),
+/// then folded.
 std::vector<std::string> name_words(const std::string& element);
 
 /// True for a node name that says nothing of its own: empty, only dots or spaces, assimp's
@@ -51,6 +53,17 @@ struct NameMatch {
   std::string rule;      ///< e.g. `contains "bett"` (source: builtin or the user's file), or ""
 };
 
+/// The rules, in three tiers:
+///  1. `ifc_class` rules (not marked fallback) decide first, in order: a wall is a wall whatever
+///     its name says;
+///  2. then the name rules (`word`, `suffix`, `contains`), all tried: the match that ends latest
+///     in the name wins, as English and German put the head noun last (`Floor_Lamp` is a lamp,
+///     `Waschtisch` a wash basin by its own rule, `Tischlampe` a lamp); on a tie the longer match,
+///     then the earlier rule;
+///  3. then the `ifc_class` rules marked fallback, in order (unknown furniture is a distractor).
+/// A user's table put before the built-in one (`then`) comes first in tiers 1 and 3 and wins exact
+/// ties in tier 2; a longer built-in match is more specific and still wins over a shorter one of
+/// the user's (a user's `tisch` leaves `Buerotisch` a desk; `buerotisch` overrides it).
 class NamePatternTable {
  public:
   /// The built-in table (lib/scene/data/name_patterns.json, compiled in).
@@ -67,12 +80,16 @@ class NamePatternTable {
 
  private:
   struct Rule {
-    enum class On { IfcClass, Word, Contains } on = On::Contains;
-    std::string text;     ///< folded (IfcClass: lower case)
+    /// ifc_class: the IFC class; word: a whole word; suffix: the end of a word, or of words run
+    /// together (German compounds: Doppel-bett, Kuehl + Schrank); contains: part of a word, or
+    /// whole consecutive words run together (`vaso sanitario`).
+    enum class On { IfcClass, Word, Suffix, Contains } on = On::Contains;
+    std::string text;     ///< folded, without spaces (IfcClass: lower case)
     std::string written;  ///< as the file has it, for the rule's description
     NameKind kind = NameKind::Object;
     std::string category;
-    std::string source;  ///< file the rule came from
+    bool fallback = false;  ///< ifc_class rules only: tier 3
+    std::string source;     ///< file the rule came from
   };
   std::vector<Rule> rules_;
 };
@@ -81,16 +98,21 @@ class NamePatternTable {
 struct NamedElement {
   std::string node;  ///< the node name the triangles belong to
   NameMatch match;
-  int object_id = 0;  ///< 0 unless match.kind is Object
+  std::string from_ancestor;  ///< the ancestor node whose match it took, when its own matched none
+  int object_id = 0;          ///< 0 unless match.kind is Object
   size_t triangles = 0;
 };
 
-/// Gives a geometry-only scene (load_mesh_assimp) its objects from the element name of each
-/// triangle: one object per distinct element name the table calls an Object, its category the
-/// rule's, ids from 1 in order of first triangle. Other triangles stay structure (id 0). Returns
-/// every element, in order of first triangle.
+/// Gives a geometry-only scene (load_mesh_assimp) its objects from the element of each triangle.
+/// An element whose own name matches no rule takes the match of its nearest ancestor that is an
+/// Object (`element_parent`, -1 at the top; empty: no ancestry), so the parts of a named chair
+/// (`Chair_1` > `Object_4`, `Leg.001`) are that chair. One object per element, or per ancestor so
+/// taken, that is an Object; its category the rule's; ids from 1 in order of first triangle.
+/// Other triangles stay structure (id 0). Returns every element that has triangles, in order of
+/// first triangle.
 std::vector<NamedElement> objects_from_names(Scene& scene,
                                              const std::vector<std::string>& element_names,
+                                             const std::vector<int32_t>& element_parent,
                                              const std::vector<int32_t>& triangle_element,
                                              const NamePatternTable& table);
 
