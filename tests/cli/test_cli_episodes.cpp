@@ -122,6 +122,9 @@ TEST(CliEpisodes, SceneStatsTakesARealIfcHousesObjectsFromItsNamesAndExplainsThe
   ASSERT_EQ(stats.rc, 0) << stats.err;
   const json s = json::parse(stats.out)["scenes"][0];
   EXPECT_EQ(s["objects"].get<int>(), 21);
+  EXPECT_EQ(s["floors"].get<int>(), 2);  // the ground floor and the attic, found from the geometry
+  ASSERT_EQ(s["storeys"].size(), 2u);
+  EXPECT_NEAR(s["storeys"][0]["indoor_floor_area_m2"].get<double>(), 101.39, 10.1);
   EXPECT_EQ(s["goal_counts"]["bed"].get<int>(), 1);
   EXPECT_EQ(s["goal_counts"]["toilet"].get<int>(), 1);
   EXPECT_EQ(s["goal_counts"]["chair"].get<int>(), 2);  // the office chair and the armchair

@@ -252,6 +252,13 @@ TEST(NamePatterns, FzkHausObjectsComeFromItsOwnNames) {
   EXPECT_EQ(count["gym_equipment"], 2);  // Laufband, Rudermaschine
   EXPECT_EQ(s.objects.size(), 21u);
   for (const SceneObject& o : s.objects) EXPECT_FALSE(o.box.empty()) << o.name;
+  // The terrain (IfcSite, 48 triangles) is an `ignore` element: left out unless asked for.
+  LoadOptions keep;
+  keep.drop_ignored = false;
+  const Scene with_terrain = load_scene(kFzkHaus, keep);
+  EXPECT_EQ(with_terrain.num_triangles(), s.num_triangles() + 48);
+  EXPECT_LT(with_terrain.bounds().lo.y(), s.bounds().lo.y());  // the ground reaches y = -1
+  EXPECT_EQ(with_terrain.objects.size(), s.objects.size());
 
   // Of the thesis' goal classes: bed, toilet and chair (the office chair and the armchair).
   const CategoryTable goals = CategoryTable::thesis_default();

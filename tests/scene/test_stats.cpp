@@ -1,5 +1,6 @@
 #include <beyond/core/error.hpp>
 #include <beyond/scene/categories.hpp>
+#include <beyond/scene/io.hpp>
 #include <beyond/scene/stats.hpp>
 
 #include <gtest/gtest.h>
@@ -49,7 +50,38 @@ TEST(SceneStats, FlatSceneHasNoHullVolumeAndNoNaN) {
   const SceneStats st = compute_stats(s, CategoryTable::thesis_default());
   EXPECT_EQ(st.hull_volume_m3, 0.0);
   EXPECT_EQ(st.ssa, 0.0);
-  EXPECT_NEAR(st.floor_area_m2, 0.5, 1e-9);  // no rooms: area of up-facing triangles
+  EXPECT_EQ(st.floor_area_m2, 0.0);  // no rooms: indoor floor only, and nothing covers it
+  EXPECT_TRUE(st.storeys.empty());
+}
+
+TEST(IndoorFloor, CountsFloorUnderACeilingNotUnderWallsFurnitureOrSky) {
+  // Two storeys of 10 x 8 m: slabs 0.2 m thick at y 0 and 3, a roof slab at 6; a wall 0.5 m thick
+  // standing on each storey's floor along x; a bed (an object) on the ground floor; terrain-like
+  // ground outside with open sky; a stair tread of 0.3 m2 at 1.5 m.
+  Scene s;
+  add_box(s, {0, -0.2f, 0}, {10, 0, 8});
+  add_box(s, {0, 2.8f, 0}, {10, 3, 8});
+  add_box(s, {0, 5.8f, 0}, {10, 6, 8});
+  add_box(s, {0, 0, 0}, {10, 2.8f, 0.5f});
+  add_box(s, {0, 3, 0}, {10, 5.8f, 0.5f});
+  add_box(s, {2, 0, 2}, {4, 0.5f, 4}, 1, "bed");
+  add_box(s, {12, -0.2f, 0}, {20, 0, 8});
+  add_box(s, {5, 1.4f, 5}, {5.5f, 1.5f, 5.6f});
+
+  const IndoorFloor f = indoor_floor(s);
+  ASSERT_EQ(f.storeys.size(), 2u);
+  // 10 x 7.5 m each (the wall's 10 x 0.5 m is not floor; the bed's footprint is): 75 m2, on a
+  // 5 cm grid to within a row of cells.
+  EXPECT_NEAR(f.storeys[0].indoor_floor_area_m2, 75.0, 0.6);
+  EXPECT_NEAR(f.storeys[1].indoor_floor_area_m2, 75.0, 0.6);
+  EXPECT_NEAR(f.storeys[0].y, 0.0, 0.1);
+  EXPECT_NEAR(f.storeys[1].y, 3.0, 0.1);
+  EXPECT_NEAR(f.area_m2, 150.0, 1.2);  // the roof top, the ground outside and the tread are not
+
+  const SceneStats st = compute_stats(s, CategoryTable::thesis_default());
+  EXPECT_EQ(st.floors, 2);
+  EXPECT_NEAR(st.floor_area_m2, f.area_m2, 1e-9);
+  ASSERT_EQ(st.storeys.size(), 2u);
 }
 
 TEST(Categories, ThesisTableMapsNamesBothWays) {
@@ -78,4 +110,25 @@ TEST(Categories, JsonFileExtendsAndRoundTrips) {
   write_json(p, json{{"categories", {{{"mp3d", "x"}}}}});
   EXPECT_THROW(CategoryTable::from_json_file(p), InputError);
   fs::remove(p);
+}
+
+TEST(IndoorFloor, FzkHausStoreysAgainstTheModelsOwnRoomAreas) {
+  // The KIT FZK-Haus (Debian's assimp-testmodels). Its IfcSpace floor areas, read through assimp
+  // (docs/real-buildings.md): ground floor 101.39 m2 in six rooms, attic 107.16 m2 in one.
+  const fs::path house = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
+  if (!fs::exists(house)) GTEST_SKIP() << house << " missing (Debian's assimp-testmodels)";
+  const Scene s = load_scene(house);  // the terrain (IfcSite) is left out: an `ignore` element
+  const SceneStats st = compute_stats(s, CategoryTable::thesis_default());
+  ASSERT_EQ(st.storeys.size(), 2u);
+  EXPECT_EQ(st.floors, 2);
+  EXPECT_NEAR(st.storeys[0].first, 0.0, 0.1);
+  EXPECT_NEAR(st.storeys[1].first, 2.7, 0.1);
+  // The ground floor's rooms are bounded by their walls: within 10 % of them.
+  EXPECT_NEAR(st.storeys[0].second, 101.39, 10.1);
+  // The attic's one IfcSpace reaches under its four outer walls (21 m2 of slab lie under them),
+  // so the floor not under a wall is less than the model's figure, and more than the slab top
+  // (112.8 m2) less twice those walls.
+  EXPECT_LT(st.storeys[1].second, 107.16);
+  EXPECT_GT(st.storeys[1].second, 112.8 - 2 * 21.3);
+  EXPECT_NEAR(st.floor_area_m2, st.storeys[0].second + st.storeys[1].second, 1e-9);
 }

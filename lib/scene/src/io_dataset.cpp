@@ -174,9 +174,15 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
     apply_sidecar(scene, sidecar, names, tri_names);
   } else {
     if (options.objects_from_names) {
+      std::vector<NameKind> kinds;
       std::vector<NamedElement> found = objects_from_names(
           scene, elements, element_parents, tri_elements,
-          options.name_patterns ? *options.name_patterns : NamePatternTable::builtin());
+          options.name_patterns ? *options.name_patterns : NamePatternTable::builtin(), &kinds);
+      if (options.drop_ignored) {
+        std::vector<char> drop(kinds.size());
+        for (size_t t = 0; t < kinds.size(); ++t) drop[t] = kinds[t] == NameKind::Ignore;
+        scene.remove_triangles(drop);
+      }
       if (options.named_elements) *options.named_elements = std::move(found);
     }
     if (options.require_semantics && scene.objects.empty())

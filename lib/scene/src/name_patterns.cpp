@@ -323,7 +323,8 @@ std::vector<NamedElement> objects_from_names(Scene& scene,
                                              const std::vector<std::string>& element_names,
                                              const std::vector<int32_t>& element_parent,
                                              const std::vector<int32_t>& triangle_element,
-                                             const NamePatternTable& table) {
+                                             const NamePatternTable& table,
+                                             std::vector<NameKind>* triangle_kind) {
   const size_t n = element_names.size();
   if (triangle_element.size() != scene.triangles.size())
     throw UsageError("objects_from_names: " + std::to_string(triangle_element.size()) +
@@ -360,6 +361,7 @@ std::vector<NamedElement> objects_from_names(Scene& scene,
   std::vector<int> object_of(n, -1);  // deciding element -> object id
   scene.objects.clear();
   scene.triangle_object.assign(scene.triangles.size(), 0);
+  if (triangle_kind) triangle_kind->assign(scene.triangles.size(), NameKind::Unmatched);
   int next_id = 1;
   for (size_t t = 0; t < triangle_element.size(); ++t) {
     const int32_t e = triangle_element[t];
@@ -390,6 +392,7 @@ std::vector<NamedElement> objects_from_names(Scene& scene,
     NamedElement& el = elements[static_cast<size_t>(slot[ue])];
     ++el.triangles;
     scene.triangle_object[t] = el.object_id;
+    if (triangle_kind) (*triangle_kind)[t] = el.match.kind;
   }
   scene.recompute_object_boxes();
   return elements;

@@ -20,6 +20,44 @@ Aabb Scene::bounds() const {
   return b;
 }
 
+size_t Scene::remove_triangles(const std::vector<char>& drop) {
+  if (drop.size() != triangles.size())
+    throw UsageError("remove_triangles: " + std::to_string(drop.size()) + " flags for " +
+                     std::to_string(triangles.size()) + " triangles");
+  std::vector<int> keep_vertex(positions.size(), -1);
+  size_t out = 0;
+  const bool per_tri_object = triangle_object.size() == triangles.size();
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    if (drop[t]) continue;
+    for (int k = 0; k < 3; ++k) keep_vertex[static_cast<size_t>(triangles[t][k])] = 0;
+    triangles[out] = triangles[t];
+    if (per_tri_object) triangle_object[out] = triangle_object[t];
+    ++out;
+  }
+  const size_t removed = triangles.size() - out;
+  if (removed == 0) return 0;
+  triangles.resize(out);
+  if (per_tri_object) triangle_object.resize(out);
+  // Vertices in their old order, renumbered.
+  int next = 0;
+  for (size_t v = 0; v < positions.size(); ++v)
+    if (keep_vertex[v] == 0) keep_vertex[v] = next++;
+  auto compact = [&](auto& attr) {
+    if (attr.size() != positions.size()) return;
+    size_t w = 0;
+    for (size_t v = 0; v < attr.size(); ++v)
+      if (keep_vertex[v] >= 0) attr[w++] = attr[v];
+    attr.resize(w);
+  };
+  compact(normals);
+  compact(colors);
+  compact(uvs);
+  compact(positions);
+  for (Vec3i& tri : triangles)
+    for (int k = 0; k < 3; ++k) tri[k] = keep_vertex[static_cast<size_t>(tri[k])];
+  return removed;
+}
+
 void Scene::recompute_object_boxes() {
   std::vector<Aabb> boxes(objects.size());
   for (size_t t = 0; t < triangles.size(); ++t) {

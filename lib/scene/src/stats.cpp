@@ -58,20 +58,20 @@ SceneStats compute_stats(const Scene& scene, const CategoryTable& categories) {
   s.triangles = static_cast<int>(scene.triangles.size());
   s.objects = static_cast<int>(scene.objects.size());
 
-  double up_area = 0;
-  for (const auto& t : scene.triangles) {
-    const Vec3f& a = scene.positions[static_cast<size_t>(t[0])];
-    const Vec3f& b = scene.positions[static_cast<size_t>(t[1])];
-    const Vec3f& c = scene.positions[static_cast<size_t>(t[2])];
-    const double area = triangle_area(a, b, c);
-    s.surface_area_m2 += area;
-    const Vec3f n = (b - a).cross(c - a);
-    if (n.norm() > 0 && n.normalized().y() > 0.9f) up_area += area;
-  }
+  for (const auto& t : scene.triangles)
+    s.surface_area_m2 += triangle_area(scene.positions[static_cast<size_t>(t[0])],
+                                       scene.positions[static_cast<size_t>(t[1])],
+                                       scene.positions[static_cast<size_t>(t[2])]);
   if (!scene.rooms.empty()) {
     for (const auto& r : scene.rooms) s.floor_area_m2 += polygon_area(r.footprint);
   } else {
-    s.floor_area_m2 = up_area;
+    // No room footprints (a mesh from elsewhere): the indoor floor from the geometry, which
+    // leaves out terrain, roof tops and the floor under walls.
+    const IndoorFloor indoor = indoor_floor(scene);
+    s.floor_area_m2 = indoor.area_m2;
+    for (const StoreyArea& st : indoor.storeys)
+      s.storeys.emplace_back(st.y, st.indoor_floor_area_m2);
+    if (scene.floors.empty()) s.floors = std::max<int>(1, static_cast<int>(indoor.storeys.size()));
   }
   s.hull_volume_m3 = convex_hull_volume(scene.positions);
   s.ssa = s.hull_volume_m3 > 0 ? s.surface_area_m2 / s.hull_volume_m3 : 0.0;
@@ -89,6 +89,9 @@ SceneStats compute_stats(const Scene& scene, const CategoryTable& categories) {
 json to_json(const SceneStats& s) {
   json counts = json::object();
   for (const auto& [k, v] : s.goal_counts) counts[k] = v;
+  json storeys = json::array();
+  for (const auto& [y, area] : s.storeys)
+    storeys.push_back({{"y", y}, {"indoor_floor_area_m2", area}});
   return {{"scene", s.id},
           {"rooms", s.rooms},
           {"floors", s.floors},
@@ -99,6 +102,7 @@ json to_json(const SceneStats& s) {
           {"goal_counts", counts},
           {"goal_objects", s.goal_objects},
           {"objects", s.objects},
+          {"storeys", storeys},
           {"triangles", s.triangles}};
 }
 

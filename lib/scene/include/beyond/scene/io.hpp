@@ -16,6 +16,9 @@ struct LoadOptions {
   /// table (nullptr: the built-in one). Off: every triangle is structure.
   bool objects_from_names = true;
   const NamePatternTable* name_patterns = nullptr;
+  /// With objects from names: leave out the triangles of elements the table calls `ignore`
+  /// (IFC terrain, voids, room volumes), so that the ground around a building is not walkable.
+  bool drop_ignored = true;
   /// When set, receives what each named element was taken for (scene-stats --explain); left
   /// empty for a scene whose objects come from a sidecar or a Replica folder.
   std::vector<NamedElement>* named_elements = nullptr;

@@ -16,7 +16,7 @@ enum class NameKind {
   Object,     ///< an object of `category` (a goal class or a distractor, by the category table)
   Structure,  ///< walls, slabs, windows, stairs: object id 0
   Door,       ///< a door leaf: structure for now (a later `--doors open` is to remove it)
-  Ignore,     ///< terrain, voids, room volumes: structure for now (later left out of the floor)
+  Ignore,     ///< terrain, voids, room volumes: left out of the scene (LoadOptions::drop_ignored)
   Unmatched,  ///< no rule matched: structure
 };
 
@@ -109,11 +109,12 @@ struct NamedElement {
 /// (`Chair_1` > `Object_4`, `Leg.001`) are that chair. One object per element, or per ancestor so
 /// taken, that is an Object; its category the rule's; ids from 1 in order of first triangle.
 /// Other triangles stay structure (id 0). Returns every element that has triangles, in order of
-/// first triangle.
+/// first triangle; triangle_kind (optional) receives each triangle's kind.
 std::vector<NamedElement> objects_from_names(Scene& scene,
                                              const std::vector<std::string>& element_names,
                                              const std::vector<int32_t>& element_parent,
                                              const std::vector<int32_t>& triangle_element,
-                                             const NamePatternTable& table);
+                                             const NamePatternTable& table,
+                                             std::vector<NameKind>* triangle_kind = nullptr);
 
 }  // namespace beyond

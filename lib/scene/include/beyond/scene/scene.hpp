@@ -62,6 +62,9 @@ struct Scene {
   Aabb bounds() const;
   /// Recomputes each object's box from its triangles (objects with no triangles keep theirs).
   void recompute_object_boxes();
+  /// Removes the triangles with drop[t] != 0 (drop has one entry per triangle), and the vertices
+  /// only they used; the object table is kept. Returns how many triangles went.
+  size_t remove_triangles(const std::vector<char>& drop);
   /// Checks internal consistency (sizes, index ranges, finite coordinates, object ids known);
   /// throws InputError naming `source` on the first problem.
   void validate(const std::string& source) const;
