@@ -1,5 +1,6 @@
 // Unit tests of the modular pipelines: presets and their extension, temporal consistency, noise
 // models, odometry, and which privileged data the agents may touch.
+#include <beyond/agents/external.hpp>
 #include <beyond/agents/modular_agent.hpp>
 #include <beyond/agents/modules.hpp>
 #include <beyond/agents/registry.hpp>
@@ -476,4 +477,17 @@ TEST(PipelinePrivileges, NearestNavigableFollowerTurnsInsteadOfStoppingWhenNothi
   // The goal and every point within 1 m of it were tried; none is navigable: a turn, no STOP.
   EXPECT_EQ(agent->act_with(obs, &o), Action::TurnLeft);
   EXPECT_GT(o.calls["is_navigable"], 100);
+}
+
+TEST(ExternalAgentCommand, OfOnlyWhiteSpaceIsNoCommandAndStartsNothing) {
+  // Found by tests/fuzz/preset: the command " " was run by the shell, which exits 0, and the
+  // agent failed at run time (exit 3) instead of saying there is no command (exit 2).
+  ExternalAgentConfig c;
+  c.command = " \t ";
+  const ExternalAgent agent(c);
+  EXPECT_EQ(agent.needs().sensors, kSensorNone);  // as for an empty command: nothing started
+  const PipelinePreset p = resolve_pipeline(std::string(BEYOND_SOURCE_DIR) +
+                                            "/tests/fuzz/corpus/preset/"
+                                            "regression-blank-external-command");
+  EXPECT_NO_THROW(describe_pipeline(p));
 }

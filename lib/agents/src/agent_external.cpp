@@ -31,6 +31,11 @@ namespace beyond {
 
 namespace {
 
+/// A command of nothing but white space is no command: the shell would run it and exit 0.
+bool blank(const std::string& command) {
+  return command.find_first_not_of(" \t\r\n\v\f") == std::string::npos;
+}
+
 using Clock = std::chrono::steady_clock;
 
 constexpr size_t kMaxAnswerBytes = 1 << 20;  ///< longest answer line accepted
@@ -555,7 +560,7 @@ ExternalAgent::~ExternalAgent() = default;
 
 void ExternalAgent::reset(const EpisodeInfo& info, uint64_t seed) {
   Impl& m = *impl_;
-  if (m.config.command.empty())
+  if (blank(m.config.command))
     throw UsageError("external agent: no command (pass --agent-cmd CMD or set params.command)");
   if (m.pid == 0) m.start();
   m.pointnav = info.task == "pointnav";
@@ -603,7 +608,7 @@ Action ExternalAgent::act(const Observation& obs) {
 
 AgentNeeds ExternalAgent::needs() const {
   Impl& m = *impl_;
-  if (m.config.command.empty()) return {kSensorNone, false, true};
+  if (blank(m.config.command)) return {kSensorNone, false, true};
   if (!m.announced) {
     try {
       m.start();
