@@ -92,17 +92,23 @@ models: build
 # Sanitized and fuzzing builds, with clang (issue 18), each in a tree of its own:
 #  - `make sanitize`: every target under ASan + UBSan (any finding aborts, so it fails its test)
 #    and with libFuzzer's coverage; runs the whole suite except SAN_SKIP, and each fuzz target
-#    once over its corpus. Left out, to keep CI within its time: ci_gate (it re-runs the golden
-#    tests' pipelines on more episodes), package_consumer (it builds a consumer outside the tree)
-#    and the exact-geodesic check against an independent solver on the demo houses (4.5 minutes
-#    under ASan; the same CGAL code runs in the other geodesic and generation tests).
+#    once over its corpus. Left out, to keep CI within its time (each still runs in `make test`):
+#    ci_gate (it re-runs the golden tests' pipelines on more episodes), package_consumer (it builds
+#    a consumer outside the tree), the exact-geodesic check against an independent solver on the
+#    demo houses (4.5 minutes under ASan; the same CGAL code runs in the other geodesic and
+#    generation tests), the three golden tests of frontier variants (1.5 to 3 minutes each under
+#    ASan; GoldenResults.Frontier and the variants' modules' own tests stay) and the 20-kill fault
+#    loop (6 minutes under ASan; the resume path stays in ExternalAgent.KilledRunResumesToTheFullSet
+#    and Faults.AFullDiskIsAOneLineErrorAndTheRunResumes).
 #  - `make tsan`: the eval, episode-generation and report suites under TSan.
 #  - `make fuzz FUZZ_SECONDS=N`: each fuzz target (tests/fuzz) for N seconds, FUZZ_JOBS at a time,
 #    from its checked-in corpus; a crash fails it and names the input (tests/fuzz/run.sh).
 #    FUZZ_CLOCK=cpu counts N in CPU seconds of each fuzzer; FUZZ_TIMEOUT is the per-input limit.
 SAN_BUILD    ?= build-san
 TSAN_BUILD   ?= build-tsan
-SAN_SKIP     ?= ci_gate|package_consumer|DemoHouses.ExactGeodesicMatchesAnIndependentFlatFloorSolver
+SAN_SKIP     ?= ci_gate|package_consumer|DemoHouses.ExactGeodesicMatchesAnIndependentFlatFloorSolver|$\
+                GoldenResults.FrontierWithEveryNoiseModule|GoldenResults.FrontierWithAStarAndTemporalConsistency|$\
+                GoldenResults.BeyondOracleLargestFrontier|Faults.EvalKilledAtTwentyRandomMomentsResumesToTheUninterruptedResults
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS    ?= $(JOBS)
 FUZZ_CLOCK   ?= wall

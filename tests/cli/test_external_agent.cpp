@@ -475,7 +475,9 @@ TEST(ExternalAgent, HangingAgentTimesOutAndIsKilled) {
   const Watched w = run_watched(
       eval_args(preset.string(), "hang", "--threads 1 --agent-cmd " + agent_cmd(script)));
   ASSERT_EQ(w.rc, 0) << read_file(work() / "bg.err");
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 30.0);
+  // Without the timeout the first episode alone would wait an hour. The bound is loose on purpose:
+  // under ASan on a loaded 2-core machine the 8 timed-out episodes took 37 s.
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 600.0);
   EXPECT_EQ(w.lasting_zombies, 0);
   expect_failures("hang", "no answer within 0.5 s");
   // Every hung process was killed (none sleeps on), and the run is named by its preset file.
@@ -533,7 +535,7 @@ run(Slow(float(sys.argv[1])))
   const pid_t pid = start_beyond(args);
   const auto t0 = Clock::now();
   size_t done = 0;
-  while (Clock::now() - t0 < std::chrono::seconds(60)) {
+  while (Clock::now() - t0 < std::chrono::seconds(300)) {
     done = fs::exists(results) ? sorted_lines(results).size() : 0;
     if (done >= 2) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
