@@ -5,6 +5,7 @@
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
+#include <beyond/core/text.hpp>
 #include <beyond/render/camera.hpp>
 #include <beyond/render/image_io.hpp>
 #include <beyond/render/ray_scene.hpp>
@@ -12,7 +13,6 @@
 #include <beyond/scene/io.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -72,10 +72,7 @@ beyond::CameraPose parse_pose(const std::string& text) {
 }
 
 std::string lower_extension(const std::string& path) {
-  std::string ext = beyond::fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
+  return beyond::lower_ascii(beyond::fs::path(path).extension().string());
 }
 
 bool is_image_kind(const std::string& s) {

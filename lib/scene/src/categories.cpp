@@ -1,19 +1,11 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
+#include <beyond/core/text.hpp>
 #include <beyond/scene/categories.hpp>
 
 #include <algorithm>
-#include <cctype>
 
 namespace beyond {
-
-namespace {
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-}  // namespace
 
 CategoryTable CategoryTable::thesis_default() {
   CategoryTable t;
@@ -66,19 +58,19 @@ json CategoryTable::to_json() const {
 }
 
 const GoalCategory* CategoryTable::find(const std::string& any_name) const {
-  const std::string n = lower(any_name);
+  const std::string n = lower_ascii(any_name);
   for (const auto& g : goals_)
-    if (lower(g.name) == n) return &g;
+    if (lower_ascii(g.name) == n) return &g;
   for (const auto& g : goals_)
-    if (lower(g.mp3d) == n) return &g;
+    if (lower_ascii(g.mp3d) == n) return &g;
   return goal_of_scene_category(any_name);
 }
 
 const GoalCategory* CategoryTable::goal_of_scene_category(const std::string& scene_category) const {
-  const std::string n = lower(scene_category);
+  const std::string n = lower_ascii(scene_category);
   for (const auto& g : goals_)
     for (const auto& a : g.aliases)
-      if (lower(a) == n) return &g;
+      if (lower_ascii(a) == n) return &g;
   return nullptr;
 }
 

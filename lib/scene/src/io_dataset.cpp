@@ -3,11 +3,11 @@
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
+#include <beyond/core/text.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <limits>
 #include <map>
 #include <optional>
@@ -51,12 +51,6 @@ std::string replica_scene_id(const fs::path& folder) {
   if (p.filename().empty()) p = p.parent_path();
   if (p.filename() == "habitat" && p.has_parent_path()) p = p.parent_path();
   return p.filename().string();
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
 }
 
 Scene load_replica(const fs::path& folder) {
@@ -210,7 +204,7 @@ std::vector<fs::path> list_scenes(const fs::path& dataset_dir) {
   std::map<std::string, fs::path> meshes;
   for (const auto& ext : mesh_extensions())
     for (const auto& p : entries)
-      if (is_file(p) && lower(p.extension().string()) == ext && is_file(sidecar_path_for(p)))
+      if (is_file(p) && lower_ascii(p.extension().string()) == ext && is_file(sidecar_path_for(p)))
         meshes.emplace(p.stem().string(), p);
   std::vector<fs::path> out;
   for (const auto& [id, p] : meshes) out.push_back(p);

@@ -1,5 +1,6 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
+#include <beyond/core/text.hpp>
 #include <beyond/scene/name_patterns.hpp>
 
 #include <beyond_name_patterns_data.hpp>
@@ -37,12 +38,6 @@ bool ascii_lower(unsigned char c) {
 }
 bool ascii_upper(unsigned char c) {
   return c >= 'A' && c <= 'Z';
-}
-
-std::string lower_ascii(std::string s) {
-  for (char& c : s)
-    if (ascii_upper(static_cast<unsigned char>(c))) c = static_cast<char>(c - 'A' + 'a');
-  return s;
 }
 
 /// IFC GUIDs are 22 characters of 0-9 A-Z a-z _ $, the first 0-3 (it carries two bits).
