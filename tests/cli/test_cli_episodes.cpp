@@ -117,7 +117,7 @@ TEST(CliEpisodes, SceneStatsTakesARealIfcHousesObjectsFromItsNamesAndExplainsThe
   // The KIT FZK-Haus from Debian's assimp-testmodels (`make deps` installs it): no sidecar, every
   // element a named IFC node (docs/real-buildings.md).
   const std::string house = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
-  if (!fs::exists(house)) GTEST_SKIP() << house << " missing (Debian's assimp-testmodels)";
+  ASSERT_TRUE(fs::exists(house)) << house << " missing: `make deps` installs assimp-testmodels";
   const CliResult stats = run("scene-stats --json --no-nav --scenes " + house);
   ASSERT_EQ(stats.rc, 0) << stats.err;
   const json s = json::parse(stats.out)["scenes"][0];

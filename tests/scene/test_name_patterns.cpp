@@ -234,7 +234,8 @@ TEST(NamePatterns, PartsWithNamesOfTheirOwnBelongToTheObjectAboveThem) {
 }
 
 TEST(NamePatterns, FzkHausObjectsComeFromItsOwnNames) {
-  if (!fs::exists(kFzkHaus)) GTEST_SKIP() << kFzkHaus << " missing (Debian's assimp-testmodels)";
+  ASSERT_TRUE(fs::exists(kFzkHaus))
+      << kFzkHaus << " missing: `make deps` installs assimp-testmodels";
   const Scene s = load_scene(kFzkHaus);
   std::map<std::string, int> count;
   for (const SceneObject& o : s.objects) ++count[o.category];

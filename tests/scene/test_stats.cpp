@@ -116,7 +116,7 @@ TEST(IndoorFloor, FzkHausStoreysAgainstTheModelsOwnRoomAreas) {
   // The KIT FZK-Haus (Debian's assimp-testmodels). Its IfcSpace floor areas, read through assimp
   // (docs/real-buildings.md): ground floor 101.39 m2 in six rooms, attic 107.16 m2 in one.
   const fs::path house = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
-  if (!fs::exists(house)) GTEST_SKIP() << house << " missing (Debian's assimp-testmodels)";
+  ASSERT_TRUE(fs::exists(house)) << house << " missing: `make deps` installs assimp-testmodels";
   const Scene s = load_scene(house);  // the terrain (IfcSite) is left out: an `ignore` element
   const SceneStats st = compute_stats(s, CategoryTable::thesis_default());
   ASSERT_EQ(st.storeys.size(), 2u);
