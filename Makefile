@@ -96,8 +96,9 @@ models: build
 #    ci_gate (it re-runs the golden tests' pipelines on more episodes), package_consumer (it builds
 #    a consumer outside the tree), the exact-geodesic check against an independent solver on the
 #    demo houses (4.5 minutes under ASan; the same CGAL code runs in the other geodesic and
-#    generation tests), the three golden tests of frontier variants (1.5 to 3 minutes each under
-#    ASan; GoldenResults.Frontier and the variants' modules' own tests stay) and the 20-kill fault
+#    generation tests), the golden tests of the random and forward-only baselines and of three
+#    frontier variants (1 to 3 minutes each under ASan; the golden tests of oracle, beyond-oracle,
+#    frontier and exchangeable stay, and so do the modules' own tests) and the 20-kill fault
 #    loop (6 minutes under ASan; the resume path stays in ExternalAgent.KilledRunResumesToTheFullSet
 #    and Faults.AFullDiskIsAOneLineErrorAndTheRunResumes).
 #  - `make tsan`: the eval, episode-generation and report suites under TSan.
@@ -107,7 +108,7 @@ models: build
 SAN_BUILD    ?= build-san
 TSAN_BUILD   ?= build-tsan
 SAN_SKIP     ?= ci_gate|package_consumer|DemoHouses.ExactGeodesicMatchesAnIndependentFlatFloorSolver|$\
-                GoldenResults.FrontierWithEveryNoiseModule|GoldenResults.FrontierWithAStarAndTemporalConsistency|$\
+                GoldenResults.Random|GoldenResults.ForwardOnly|GoldenResults.FrontierWithEveryNoiseModule|GoldenResults.FrontierWithAStarAndTemporalConsistency|$\
                 GoldenResults.BeyondOracleLargestFrontier|Faults.EvalKilledAtTwentyRandomMomentsResumesToTheUninterruptedResults
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS    ?= $(JOBS)
