@@ -24,6 +24,7 @@ struct Options {
   std::string cache;
   bool json_out = false;
   int top = 5;
+  std::string doors = "open";
 };
 
 /// The body preset: --body, or the deprecated --agent (with a warning).
@@ -38,7 +39,9 @@ int run(const Options& o) {
   using namespace beyond;
   const AgentSpec agent = agent_preset(body_preset(o));
   if (o.top < 0) throw UsageError("--top must be >= 0");
-  const Scene scene = load_scene(o.scene);
+  LoadOptions lo;
+  lo.doors = door_mode_from_string(o.doors);
+  const Scene scene = load_scene(o.scene, lo);
   const NavMeshSettings settings = agent.navmesh_settings();
   const auto t0 = std::chrono::steady_clock::now();
   const NavMesh nav = o.cache.empty() ? NavMesh::build(scene, settings)
@@ -58,6 +61,7 @@ int run(const Options& o) {
       isl.push_back({{"index", i.index},
                      {"area_m2", i.area},
                      {"radius_m", i.radius},
+                     {"centroid", {i.centroid.x(), i.centroid.y(), i.centroid.z()}},
                      {"polygons", i.polygons}});
     json j = {{"scene", scene.id},
               {"agent", to_json(agent)},
@@ -72,6 +76,8 @@ int run(const Options& o) {
               {"area_m2", nav.area()},
               {"islands", isl}};
     if (!o.export_obj.empty()) j["export"] = o.export_obj;
+    j["doors"] = o.doors;
+    j["open_sky_walkable"] = scene.open_sky_walkable;
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -114,6 +120,7 @@ BEYOND_COMMAND(
                      "Cache folder: load the navmesh from it, or build and store it");
       sub.add_option("--top", o->top, "Islands to list, largest first")->capture_default_str();
       sub.add_flag("--json", o->json_out, "Print JSON instead of text");
+      beyond::cli::add_doors_option(sub, o->doors);
       return [=] {
         o->body_given = body->count() > 0;
         o->agent_given = agent->count() > 0;

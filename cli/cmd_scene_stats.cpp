@@ -27,6 +27,7 @@ struct Options {
   bool no_nav = false;
   std::string name_patterns;
   bool explain = false;
+  std::string doors = "open";
 };
 
 /// scene-stats --explain: what each named element of each scene was taken for, and why.
@@ -101,6 +102,7 @@ int run(const Options& o) {
   for (const auto& path : list_scenes(o.scenes)) {
     LoadOptions lo;
     lo.name_patterns = &patterns;
+    lo.doors = door_mode_from_string(o.doors);
     std::vector<NamedElement> elements;
     lo.named_elements = &elements;
     const Scene scene = load_scene(path, lo);
@@ -181,6 +183,7 @@ BEYOND_COMMAND(
       sub.add_flag("--explain", o->explain,
                    "List each named element of each scene: the object, category and goal class "
                    "it was taken for, and the rule that decided (instead of the statistics)");
+      beyond::cli::add_doors_option(sub, o->doors);
       return [=] {
         o->body_given = body->count() > 0;
         o->agent_given = agent->count() > 0;

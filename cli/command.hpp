@@ -13,6 +13,15 @@ using Setup = std::function<Runner(CLI::App& sub)>;
 
 bool register_command(const char* name, const char* description, Setup setup);
 
+/// --doors open|closed|as-modelled (beyond::DoorMode), for the commands that load scenes.
+inline void add_doors_option(CLI::App& sub, std::string& doors) {
+  sub.add_option("--doors", doors,
+                 "Door leaves of a model without a sidecar (IFC: drawn closed): open leaves them "
+                 "out, closed fills each door's bounds, as-modelled keeps them")
+      ->check(CLI::IsMember({"open", "closed", "as-modelled"}))
+      ->capture_default_str();
+}
+
 }  // namespace beyond::cli
 
 #define BEYOND_COMMAND(ident, name, description, setup) \

@@ -8,8 +8,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <map>
+#include <sstream>
 
 using namespace beyond;
 
@@ -165,4 +168,64 @@ TEST(CliEpisodes, SceneStatsTakesARealIfcHousesObjectsFromItsNamesAndExplainsThe
   EXPECT_NE(bad.err.find(mine.string()), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("rules[0]"), std::string::npos) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
+TEST(CliEpisodes, ARealIfcHouseIsWalkableWithItsDoorsOpenAndTheOracleReachesEveryGoalClass) {
+  const std::string house = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
+  ASSERT_TRUE(fs::exists(house)) << house << " missing: `make deps` installs assimp-testmodels";
+  const json stats = json::parse(run("scene-stats --json --no-nav --scenes " + house).out);
+  const json& storeys = stats["scenes"][0]["storeys"];
+  ASSERT_EQ(storeys.size(), 2u);
+  const double ground = storeys[0]["y"], attic = storeys[1]["y"];
+  // Islands of at least 5 m2 on each storey, and any other island, by the doors' reading.
+  auto islands = [&](const std::string& doors) {
+    const CliResult nav = run("navmesh --json --top 100 --doors " + doors + " --scene " + house);
+    EXPECT_EQ(nav.rc, 0) << nav.err;
+    const json j = json::parse(nav.out);
+    EXPECT_FALSE(j["open_sky_walkable"].get<bool>());
+    std::array<int, 3> n{0, 0, 0};  // ground floor, attic, elsewhere (the roof tops)
+    for (const json& i : j["islands"]) {
+      const double y = i["centroid"][1];
+      if (std::abs(y - ground) < 0.5 && i["area_m2"].get<double>() >= 5)
+        ++n[0];
+      else if (std::abs(y - attic) < 0.5 && i["area_m2"].get<double>() >= 5)
+        ++n[1];
+      else if (y > attic + 0.5)
+        ++n[2];
+    }
+    return n;
+  };
+  // As IFC draws them, the doors are closed: the ground floor's rooms are islands of their own.
+  // Open (the default), the ground floor is one island. The roof is never walked on.
+  const std::array<int, 3> as_modelled = islands("as-modelled"), open = islands("open");
+  EXPECT_GE(as_modelled[0], 3);
+  EXPECT_EQ(as_modelled[2], 0);
+  EXPECT_EQ(open[0], 1);
+  EXPECT_EQ(open[1], 1);
+  EXPECT_EQ(open[2], 0);
+  EXPECT_GE(islands("closed")[0], 3);
+
+  // Episodes for every goal class the house has (bed, chair, toilet), and the oracle finds them.
+  const fs::path eps = work() / "fzk_episodes";
+  const CliResult gen = run("gen-episodes --scenes " + house + " --split test --spec " +
+                            (fs::path(BEYOND_SOURCE_DIR) / "episodes/specs/demo.json").string() +
+                            " --out " + eps.string() + " --seed 1");
+  ASSERT_EQ(gen.rc, 0) << gen.err;
+  const json set1 = read_json(eps / "set1/content/AC14-FZK-Haus.json.gz");
+  std::map<std::string, int> per_class;
+  for (const json& e : set1["episodes"]) ++per_class[e["object_category"].get<std::string>()];
+  EXPECT_EQ(per_class, (std::map<std::string, int>{{"bed", 16}, {"chair", 16}, {"toilet", 16}}));
+  const fs::path out = work() / "fzk_oracle";
+  const CliResult ev = run("-q eval --episodes " + (eps / "set1").string() +
+                           " --pipeline oracle --scenes-dir /usr/share/assimp/models --out " +
+                           out.string() + " --seed 1");
+  ASSERT_EQ(ev.rc, 0) << ev.err;
+  int n = 0, success = 0;
+  std::istringstream lines(read_file(out / "results.jsonl"));
+  for (std::string line; std::getline(lines, line);) {
+    ++n;
+    success += json::parse(line)["success"].get<double>() > 0.5 ? 1 : 0;
+  }
+  EXPECT_EQ(n, 48);
+  EXPECT_GE(success, 0.95 * n);
 }

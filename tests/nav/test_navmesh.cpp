@@ -452,6 +452,33 @@ TEST(NavMesh, TwoFloorsAreTwoIslandsWithAreasAndRadii) {
   expect_clean_walkable_mesh(nav);
 }
 
+TEST(NavMesh, OpenSkyIsLeftOutOnlyWhereTheSceneSaysSo) {
+  // Two 4.3 x 4.3 m floors; a 3 m ceiling slab over the first only. The flat top of that slab is
+  // walkable by slope and height, like an IFC model's roof: a third island of its own.
+  Scene s;
+  s.id = "roofed";
+  add_floor(s, 0, 0, 4.3f, 4.3f);
+  add_floor(s, 6, 0, 10.3f, 4.3f);
+  add_box(s, Vec3f(0, 3.f, 0), Vec3f(4.3f, 3.2f, 4.3f));
+  const NavMesh all = NavMesh::build(s, kDefaults);
+  EXPECT_EQ(all.islands().size(), 3u);
+  EXPECT_TRUE(all.island_of(Vec3f(8, 0, 2)));  // Habitat's rule: the open sky is walkable
+  EXPECT_TRUE(all.is_navigable(Vec3f(2, 3.2f, 2)));
+
+  s.open_sky_walkable = false;
+  const NavMesh indoor = NavMesh::build(s, kDefaults);
+  ASSERT_EQ(indoor.islands().size(), 1u);
+  EXPECT_TRUE(indoor.island_of(Vec3f(2, 0, 2)));   // under the slab: a floor
+  EXPECT_FALSE(indoor.island_of(Vec3f(8, 0, 2)));  // nothing above it
+  EXPECT_FALSE(indoor.is_navigable(Vec3f(2, 3.2f, 2)));
+  EXPECT_TRUE(indoor.is_navigable(Vec3f(2, 0, 2)));
+  EXPECT_NEAR(indoor.area(), 16.0, 1.2);
+  // Cached navmeshes of the two readings never stand in for each other.
+  Scene open = s;
+  open.open_sky_walkable = true;
+  EXPECT_NE(scene_geometry_hash(s), scene_geometry_hash(open));
+}
+
 TEST(NavMesh, NothingWalkableIsAnInputError) {
   Scene s;
   s.id = "tiny";

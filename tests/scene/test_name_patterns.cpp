@@ -1,4 +1,5 @@
 #include <beyond/core/error.hpp>
+#include <beyond/core/io.hpp>
 #include <beyond/scene/categories.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/name_patterns.hpp>
@@ -7,6 +8,9 @@
 
 #include <map>
 #include <set>
+#include <vector>
+
+#include <unistd.h>
 
 using namespace beyond;
 
@@ -267,4 +271,64 @@ TEST(NamePatterns, FzkHausObjectsComeFromItsOwnNames) {
   for (const SceneObject& o : s.objects)
     if (const GoalCategory* g = goals.goal_of_scene_category(o.category)) present.insert(g->name);
   EXPECT_EQ(present, (std::set<std::string>{"bed", "chair", "toilet"}));
+}
+
+TEST(NamePatterns, FzkHausDoorsAreLeftOutFilledOrKeptAndItsRoofIsNoFloor) {
+  ASSERT_TRUE(fs::exists(kFzkHaus))
+      << kFzkHaus << " missing: `make deps` installs assimp-testmodels";
+  LoadOptions as;
+  as.doors = DoorMode::AsModelled;
+  std::vector<NamedElement> elements;
+  as.named_elements = &elements;
+  const Scene kept = load_scene(kFzkHaus, as);
+  size_t doors = 0, door_triangles = 0;
+  for (const NamedElement& e : elements)
+    if (e.match.kind == NameKind::Door) ++doors, door_triangles += e.triangles;
+  EXPECT_GE(doors, 4u);                     // the front door and the inner doors (IfcDoor)
+  const Scene open = load_scene(kFzkHaus);  // DoorMode::Open, the default
+  EXPECT_EQ(open.num_triangles() + door_triangles, kept.num_triangles());
+  LoadOptions closed;
+  closed.doors = DoorMode::Closed;
+  const Scene filled = load_scene(kFzkHaus, closed);
+  EXPECT_EQ(filled.num_triangles(), kept.num_triangles() + 12 * doors);  // a box per door
+  EXPECT_EQ(filled.objects.size(), kept.objects.size());
+  EXPECT_NO_THROW(filled.validate("filled"));
+  // An IFC model draws its roof: the open sky is no floor (NavMesh leaves it out).
+  EXPECT_FALSE(open.open_sky_walkable);
+
+  EXPECT_EQ(door_mode_from_string("as-modelled"), DoorMode::AsModelled);
+  EXPECT_EQ(door_mode_from_string("closed"), DoorMode::Closed);
+  EXPECT_STREQ(to_string(DoorMode::Open), "open");
+  try {
+    door_mode_from_string("ajar");
+    ADD_FAILURE() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--doors: \"ajar\" is not one of"), std::string::npos);
+  }
+}
+
+TEST(ListScenes, AFolderOfModelsWithoutSidecarsListsEachModelButSemanticMeshes) {
+  ASSERT_TRUE(fs::exists(kFzkHaus))
+      << kFzkHaus << " missing: `make deps` installs assimp-testmodels";
+  const fs::path dir =
+      fs::temp_directory_path() / ("beyond_test_models_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::create_symlink(kFzkHaus, dir / kFzkHaus.filename());
+  Scene s = unit_triangles(2);
+  s.id = "cabin";
+  s.triangle_object.assign(s.num_triangles(), 0);
+  save_scene(s, dir);  // cabin.glb + cabin.semantic.json
+  fs::remove(dir / "cabin.semantic.json");
+  fs::copy_file(dir / "cabin.glb", dir / "cabin.semantic.glb");  // an HM3D semantic mesh
+  write_file_atomic(dir / "cabin_semantic.ply", "ply\n");        // an MP3D one
+  write_file_atomic(dir / "notes.txt", "not a mesh\n");
+  EXPECT_EQ(list_scenes(dir),
+            (std::vector<fs::path>{dir / "AC14-FZK-Haus.ifc", dir / "cabin.glb"}));
+  // A mesh with a sidecar makes the folder a dataset of annotated scenes: only those count.
+  save_scene(s, dir / "annotated");
+  fs::rename(dir / "annotated/cabin.glb", dir / "hut.glb");
+  fs::rename(dir / "annotated/cabin.semantic.json", dir / "hut.semantic.json");
+  EXPECT_EQ(list_scenes(dir), (std::vector<fs::path>{dir / "hut.glb"}));
+  fs::remove_all(dir);
 }

@@ -137,6 +137,11 @@ NavMesh NavMesh::build(const Scene& scene, const NavMeshSettings& settings) {
     rcFilterLedgeSpans(&ctx, cfg.walkableHeight, cfg.walkableClimb, *ws.solid);
   if (settings.filter_walkable_low_height_spans)
     rcFilterWalkableLowHeightSpans(&ctx, cfg.walkableHeight, *ws.solid);
+  // A building model's roof tops (nothing above them in their column) are no floor.
+  if (!scene.open_sky_walkable)
+    for (int c = 0; c < cfg.width * cfg.height; ++c)
+      for (rcSpan* s = ws.solid->spans[c]; s; s = s->next)
+        if (!s->next) s->area = RC_NULL_AREA;
 
   // Step 4: compact, erode by the agent radius, watershed regions.
   ws.chf = rcAllocCompactHeightfield();

@@ -119,6 +119,8 @@ uint64_t scene_geometry_hash(const Scene& scene) {
     flush(false);
   }
   flush(true);
+  // Only a scene that leaves the open sky out has it in its hash: other hashes are unchanged.
+  if (!scene.open_sky_walkable) h = fnv1a64("open sky not walkable", h);
   return h;
 }
 

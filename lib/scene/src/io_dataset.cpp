@@ -1,5 +1,6 @@
 /// load_scene and list_scenes: layout detection, the Replica layout, dataset folders.
 #include "io_internal.hpp"
+#include "procgen_internal.hpp"
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
@@ -22,8 +23,8 @@ constexpr const char* kReplicaInfo = "info_semantic.json";
 
 /// Mesh extensions looked for in dataset folders, in order of preference.
 const std::vector<std::string>& mesh_extensions() {
-  static const std::vector<std::string> exts = {".glb", ".gltf", ".obj", ".ply",
-                                                ".fbx", ".dae",  ".stl", ".off"};
+  static const std::vector<std::string> exts = {".glb", ".gltf", ".obj", ".ply", ".fbx",
+                                                ".dae", ".stl",  ".off", ".ifc"};
   return exts;
 }
 
@@ -172,11 +173,24 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
       std::vector<NamedElement> found = objects_from_names(
           scene, elements, element_parents, tri_elements,
           options.name_patterns ? *options.name_patterns : NamePatternTable::builtin(), &kinds);
-      if (options.drop_ignored) {
-        std::vector<char> drop(kinds.size());
-        for (size_t t = 0; t < kinds.size(); ++t) drop[t] = kinds[t] == NameKind::Ignore;
-        scene.remove_triangles(drop);
-      }
+      // Closed doors: each door element's bounds, filled once the triangles are settled.
+      std::map<int32_t, Aabb> door_boxes;
+      if (options.doors == DoorMode::Closed)
+        for (size_t t = 0; t < kinds.size(); ++t)
+          if (kinds[t] == NameKind::Door)
+            for (int k = 0; k < 3; ++k)
+              door_boxes[tri_elements[t]].extend(
+                  scene.positions[static_cast<size_t>(scene.triangles[t][k])]);
+      std::vector<char> drop(kinds.size());
+      for (size_t t = 0; t < kinds.size(); ++t)
+        drop[t] = (options.drop_ignored && kinds[t] == NameKind::Ignore) ||
+                  (options.doors == DoorMode::Open && kinds[t] == NameKind::Door);
+      scene.remove_triangles(drop);
+      procgen::MeshOut out(scene);
+      for (const auto& [element, box] : door_boxes) out.box(box, Vec3f(0.5f, 0.5f, 0.5f), 0);
+      // An IFC model draws its roofs (and its site, left out above): their tops are no floor.
+      for (const std::string& e : elements)
+        if (!parse_node_name(e).ifc_class.empty()) scene.open_sky_walkable = false;
       if (options.named_elements) *options.named_elements = std::move(found);
     }
     if (options.require_semantics && scene.objects.empty())
@@ -186,6 +200,24 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
   }
   scene.validate(path.string());
   return scene;
+}
+
+const char* to_string(DoorMode mode) {
+  switch (mode) {
+    case DoorMode::Open:
+      return "open";
+    case DoorMode::Closed:
+      return "closed";
+    case DoorMode::AsModelled:
+      return "as-modelled";
+  }
+  return "?";
+}
+
+DoorMode door_mode_from_string(const std::string& text, const std::string& option) {
+  for (const DoorMode m : {DoorMode::Open, DoorMode::Closed, DoorMode::AsModelled})
+    if (text == to_string(m)) return m;
+  throw UsageError(option + ": \"" + text + "\" is not one of open, closed, as-modelled");
 }
 
 std::vector<fs::path> list_scenes(const fs::path& dataset_dir) {
@@ -215,9 +247,22 @@ std::vector<fs::path> list_scenes(const fs::path& dataset_dir) {
   if (!out.empty()) return out;
 
   if (!replica_folder(dataset_dir).empty()) return {dataset_dir};
+  // Models without sidecars (IFC exports, artist-made glb): objects from their node names. Not
+  // the semantic meshes of the HM3D and MP3D layouts (<scene>.semantic.glb, <scene>_semantic.ply).
+  auto semantic_mesh = [](const std::string& stem) {
+    for (const char* end : {".semantic", "_semantic"})
+      if (stem.size() > 9 && stem.compare(stem.size() - 9, 9, end) == 0) return true;
+    return false;
+  };
+  for (const auto& ext : mesh_extensions())
+    for (const auto& p : entries)
+      if (is_file(p) && lower_ascii(p.extension().string()) == ext &&
+          !semantic_mesh(p.stem().string()))
+        meshes.emplace(p.stem().string(), p);
+  for (const auto& [id, p] : meshes) out.push_back(p);
+  if (!out.empty()) return out;
   throw InputError(dataset_dir.string(), "",
-                   "no scenes found (no manifest.json, no mesh with a .semantic.json sidecar, "
-                   "no Replica scene folder)");
+                   "no scenes found (no manifest.json, no mesh file, no Replica scene folder)");
 }
 
 }  // namespace beyond

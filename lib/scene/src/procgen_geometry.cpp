@@ -41,10 +41,16 @@ void MeshOut::box(const Aabb& b, const std::array<Vec3f, 6>& face_colors, int ob
       if (!positive) std::swap(q[1], q[3]);  // counter-clockwise seen from outside
       const int base = static_cast<int>(s_.positions.size());
       const Vec3f& col = face_colors[static_cast<size_t>(2 * a + positive)];
+      // Normals and colours where the scene has them for every vertex (a generated one always),
+      // texture coordinates only where it has some.
+      const bool normals = s_.normals.size() == s_.positions.size();
+      const bool colors = s_.colors.size() == s_.positions.size();
+      const bool uvs = !s_.uvs.empty() && s_.uvs.size() == s_.positions.size();
       for (const auto& p : q) {
         s_.positions.push_back(p);
-        s_.normals.push_back(n);
-        s_.colors.push_back(col);
+        if (normals) s_.normals.push_back(n);
+        if (colors) s_.colors.push_back(col);
+        if (uvs) s_.uvs.emplace_back(0.f, 0.f);
       }
       s_.triangles.emplace_back(base, base + 1, base + 2);
       s_.triangles.emplace_back(base, base + 2, base + 3);

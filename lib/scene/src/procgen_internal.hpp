@@ -72,7 +72,8 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan);
 
 // ---- meshes ----------------------------------------------------------------------------------
 
-/// Appends boxes (24 vertices, 12 triangles, outward normals, per-vertex colours) to a scene.
+/// Appends boxes (24 vertices, 12 triangles, outward normals, per-vertex colours) to a scene
+/// (also to a loaded one: normals, colours and texture coordinates where it has them).
 class MeshOut {
  public:
   explicit MeshOut(Scene& scene) : s_(scene) {}

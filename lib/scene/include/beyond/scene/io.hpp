@@ -10,6 +10,15 @@ namespace beyond {
 class NamePatternTable;
 struct NamedElement;
 
+/// What load_scene does with the door leaves a sidecar-less model's names identify (NameKind::Door;
+/// IFC models draw them closed): Open (the default) leaves them out, so that the openings are
+/// passable; AsModelled keeps them as the model has them; Closed keeps them and fills each door
+/// element's bounding box with a solid box, so that no door is passable however it is drawn.
+enum class DoorMode { Open, Closed, AsModelled };
+const char* to_string(DoorMode mode);
+/// "open", "closed" or "as-modelled"; anything else throws UsageError naming `option`.
+DoorMode door_mode_from_string(const std::string& text, const std::string& option = "--doors");
+
 struct LoadOptions {
   bool require_semantics = false;  ///< fail if no semantic annotation is found
   /// A mesh without a sidecar gets its objects from its node names (name_patterns.hpp), by this
@@ -19,6 +28,8 @@ struct LoadOptions {
   /// With objects from names: leave out the triangles of elements the table calls `ignore`
   /// (IFC terrain, voids, room volumes), so that the ground around a building is not walkable.
   bool drop_ignored = true;
+  /// With objects from names: the door leaves (see DoorMode).
+  DoorMode doors = DoorMode::Open;
   /// When set, receives what each named element was taken for (scene-stats --explain); left
   /// empty for a scene whose objects come from a sidecar or a Replica folder.
   std::vector<NamedElement>* named_elements = nullptr;
@@ -51,8 +62,11 @@ void save_scene(const Scene& scene, const fs::path& dir);
 /// The sidecar path for a mesh path: "<dir>/<stem>.semantic.json".
 fs::path sidecar_path_for(const fs::path& mesh_path);
 
-/// Lists the scenes in a dataset folder (a manifest.json, else every *.glb / *.obj / *.ply with a
-/// sidecar, else Replica-layout subfolders), sorted by id.
+/// Lists the scenes in a dataset folder, sorted by id: a manifest.json; else every mesh file
+/// (.glb .gltf .obj .ply .fbx .dae .stl .off .ifc) with a sidecar; else Replica-layout subfolders,
+/// or the folder itself; else every mesh file (models whose objects come from their node names),
+/// but the semantic meshes of HM3D and MP3D (<scene>.semantic.glb, <scene>_semantic.ply).
+/// One scene per file stem, by the extension order above. A single file is itself.
 std::vector<fs::path> list_scenes(const fs::path& dataset_dir);
 
 }  // namespace beyond

@@ -15,7 +15,7 @@ namespace beyond {
 enum class NameKind {
   Object,     ///< an object of `category` (a goal class or a distractor, by the category table)
   Structure,  ///< walls, slabs, windows, stairs: object id 0
-  Door,       ///< a door leaf: structure for now (a later `--doors open` is to remove it)
+  Door,       ///< a door leaf: structure, left out or filled by LoadOptions::doors (DoorMode)
   Ignore,     ///< terrain, voids, room volumes: left out of the scene (LoadOptions::drop_ignored)
   Unmatched,  ///< no rule matched: structure
 };

@@ -54,6 +54,10 @@ struct Scene {
   std::vector<Room> rooms;
   std::vector<Floor> floors;
   std::vector<Door> doors;  ///< known for generated houses; may be empty
+  /// Whether a surface with nothing above it (the open sky) can be walked on. True, as in
+  /// Habitat, for scans and generated houses; false for an IFC building model, whose roof tops
+  /// are modelled and are no floor (load_scene; the navmesh leaves them out).
+  bool open_sky_walkable = true;
 
   size_t num_triangles() const { return triangles.size(); }
   /// The object with this id, or nullptr.
