@@ -3,6 +3,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/io.hpp>
 #include <beyond/task/habitat_io.hpp>
+#include <beyond/task/scene_path.hpp>
 #include <beyond/task/summary.hpp>
 
 #include <gtest/gtest.h>
@@ -60,6 +61,20 @@ InputError read_error(const fs::path& path) {
 }
 
 }  // namespace
+
+TEST(HabitatScenes, SceneIdsResolveUnderTheScenesDirAsHabitatLabDoes) {
+  // The real fixture's own id, with and without habitat-lab's default prefix.
+  const EpisodeDataset d = read_dataset(kMp3d);
+  ASSERT_FALSE(d.episodes.empty());
+  EXPECT_EQ(d.episodes[0].scene_id, kScene);
+  EXPECT_EQ(scene_path("/data/sd", d.episodes[0].scene_id), fs::path("/data/sd") / kScene);
+  EXPECT_EQ(scene_path("/data/sd", "data/scene_datasets/" + kScene), fs::path("/data/sd") / kScene);
+  EXPECT_EQ(scene_path("sd", "hm3d/val/00800-TEEsavR23oF/TEEsavR23oF.basis.glb"),
+            fs::path("sd/hm3d/val/00800-TEEsavR23oF/TEEsavR23oF.basis.glb"));
+  // Only that exact prefix goes; an absolute id stays absolute.
+  EXPECT_EQ(scene_path("sd", "data/other/x.glb"), fs::path("sd/data/other/x.glb"));
+  EXPECT_EQ(scene_path("sd", "/abs/x.glb"), fs::path("/abs/x.glb"));
+}
 
 TEST(HabitatRead, Mp3dObjectNavFixtureValues) {
   const EpisodeDataset d = read_dataset(kMp3d);

@@ -2,6 +2,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
 #include <beyond/eval/stages.hpp>
+#include <beyond/task/scene_path.hpp>
 
 #include <algorithm>
 #include <map>
@@ -52,7 +53,7 @@ std::vector<SceneJob> plan_scenes(const std::vector<const Episode*>& selected,
     SceneJob& job = jobs[e->scene_id];
     if (job.scene_id.empty()) {
       job.scene_id = e->scene_id;
-      job.path = scenes_dir / e->scene_id;
+      job.path = scene_path(scenes_dir, e->scene_id);
       std::error_code ec;
       if (!fs::exists(job.path, ec)) {
         // Name the file the episode came from where the layout tells it (content/<scene>).

@@ -1,4 +1,5 @@
 #include <beyond/task/episode.hpp>
+#include <beyond/task/scene_path.hpp>
 
 #include <cmath>
 
@@ -70,6 +71,12 @@ std::string scene_name(const std::string& scene_id) {
   const std::string base = scene_basename(scene_id);
   const size_t dot = base.find('.');
   return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
+}
+
+fs::path scene_path(const fs::path& scenes_dir, const std::string& scene_id) {
+  static const std::string prefix = "data/scene_datasets/";
+  const bool strip = scene_id.compare(0, prefix.size(), prefix) == 0;
+  return scenes_dir / (strip ? scene_id.substr(prefix.size()) : scene_id);
 }
 
 std::string goals_key(const std::string& scene_id, const std::string& category) {
