@@ -229,3 +229,45 @@ TEST(CliEpisodes, ARealIfcHouseIsWalkableWithItsDoorsOpenAndTheOracleReachesEver
   EXPECT_EQ(n, 48);
   EXPECT_GE(success, 0.95 * n);
 }
+
+TEST(CliEpisodes, ExportSceneWritesLayoutsThatEveryCommandReadsBackAlike) {
+  const fs::path w = work() / "export";
+  ASSERT_EQ(run("gen-scenes --out " + (w / "gen").string() + " --count 1 --seed 3").rc, 0);
+  const std::string house = (w / "gen/house_00.glb").string();
+  auto stats = [&](const std::string& scene) {
+    const CliResult r = run("scene-stats --json --no-nav --scenes " + scene);
+    EXPECT_EQ(r.rc, 0) << r.err;
+    return json::parse(r.out)["scenes"][0];
+  };
+  const json original = stats(house);
+  const CliResult ex =
+      run("export-scene --scene " + house + " --layout hm3d --out " + (w / "hm3d").string());
+  ASSERT_EQ(ex.rc, 0) << ex.err;
+  EXPECT_NE(ex.out.find("house_00.semantic.txt"), std::string::npos) << ex.out;
+  const json back = stats((w / "hm3d/house_00.glb").string());
+  EXPECT_EQ(back["objects"], original["objects"]);
+  EXPECT_EQ(back["goal_counts"], original["goal_counts"]);
+  // The folder lists the render mesh alone (not its semantic mesh), and episodes come from it.
+  const CliResult gen =
+      run("gen-episodes --scenes " + (w / "hm3d").string() + " --split test --spec " +
+          (fs::path(BEYOND_SOURCE_DIR) / "episodes/specs/demo.json").string() + " --out " +
+          (w / "eps").string() + " --seed 1");
+  ASSERT_EQ(gen.rc, 0) << gen.err;
+  EXPECT_NE((gen.out + gen.err).find("1 scene(s)"), std::string::npos) << gen.out << gen.err;
+
+  // An IFC model as a glb and a sidecar keeps its objects and its reading of the open sky.
+  const std::string fzk = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
+  ASSERT_TRUE(fs::exists(fzk)) << fzk << " missing: `make deps` installs assimp-testmodels";
+  ASSERT_EQ(
+      run("export-scene --scene " + fzk + " --layout beyond --out " + (w / "fzk").string()).rc, 0);
+  const std::string glb = (w / "fzk/AC14-FZK-Haus.glb").string();
+  EXPECT_EQ(stats(glb)["objects"].get<int>(), 21);
+  const CliResult nav = run("navmesh --json --scene " + glb);
+  ASSERT_EQ(nav.rc, 0) << nav.err;
+  EXPECT_FALSE(json::parse(nav.out)["open_sky_walkable"].get<bool>());
+
+  const CliResult bad =
+      run("export-scene --scene " + house + " --layout mp3d --out " + (w / "bad").string());
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_FALSE(fs::exists(w / "bad"));
+}

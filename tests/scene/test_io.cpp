@@ -1,6 +1,8 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/io.hpp>
+#include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/procgen.hpp>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +11,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <map>
 
 using namespace beyond;
 
@@ -547,4 +550,73 @@ TEST(ListScenes, ManifestSidecarsReplicaAndSingleFile) {
   const fs::path empty = temp_dir("list_empty");
   expect_input_error([&] { list_scenes(empty); }, empty, "no scenes");
   expect_input_error([&] { list_scenes(empty / "missing"); }, empty / "missing");
+}
+
+// ---------------------------------------------------------------- the HM3D layout
+
+TEST(Hm3dLayout, AGeneratedHouseRoundTripsItsObjectsCategoriesAndRegions) {
+  const fs::path dir = temp_dir("hm3d");
+  const Scene house = generate_house("house_rt", 7);
+  ASSERT_GT(house.objects.size(), 5u);
+  save_hm3d(house, dir);
+  for (const char* f : {"house_rt.glb", "house_rt.semantic.glb", "house_rt.semantic.txt"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_EQ(read_file(dir / "house_rt.semantic.txt").substr(0, 26), "HM3D Semantic Annotations\n");
+
+  auto expect_same = [&](const Scene& back) {
+    EXPECT_EQ(back.id, "house_rt");
+    EXPECT_EQ(back.num_triangles(), house.num_triangles());
+    ASSERT_EQ(back.objects.size(), house.objects.size());
+    for (size_t i = 0; i < house.objects.size(); ++i) {
+      const SceneObject &a = house.objects[i], &b = back.objects[i];
+      EXPECT_EQ(b.id, a.id);
+      EXPECT_EQ(b.category, a.category);
+      EXPECT_EQ(b.room_id, a.room_id) << a.name;  // HM3D's region
+      EXPECT_LT((b.box.lo - a.box.lo).norm() + (b.box.hi - a.box.hi).norm(), 1e-4f) << a.name;
+    }
+    std::map<int, int> tris_a, tris_b;
+    for (int id : house.triangle_object) ++tris_a[id];
+    for (int id : back.triangle_object) ++tris_b[id];
+    EXPECT_EQ(tris_b, tris_a);
+    // What the layout has no place for is not invented.
+    EXPECT_TRUE(back.rooms.empty());
+    EXPECT_TRUE(back.floors.empty());
+  };
+  expect_same(load_scene(dir / "house_rt.glb"));
+  // habitat-sim's name for the render mesh: <scene>.basis.glb beside <scene>.semantic.*.
+  fs::rename(dir / "house_rt.glb", dir / "house_rt.basis.glb");
+  expect_same(load_scene(dir / "house_rt.basis.glb"));
+
+  // A category may hold commas (habitat-sim splits the line at its quotes).
+  const std::string txt = read_file(dir / "house_rt.semantic.txt");
+  const SceneObject& first = house.objects.front();
+  const std::string line = std::to_string(first.id) + ",";
+  const size_t at = txt.find("\n" + line) + 1;
+  const size_t end = txt.find('\n', at);
+  const std::string edited = txt.substr(0, at) + line + txt.substr(at + line.size(), 6) +
+                             ",\"tv, wall-mounted\"," + std::to_string(first.room_id) +
+                             txt.substr(end);
+  write_text(dir / "house_rt.semantic.txt", edited);
+  EXPECT_EQ(load_scene(dir / "house_rt.basis.glb").objects.front().category, "tv, wall-mounted");
+
+  // A text that does not list a colour the mesh has: one line naming the mesh and the colour.
+  write_text(dir / "house_rt.semantic.txt", txt.substr(0, at) + txt.substr(end + 1));
+  try {
+    load_scene(dir / "house_rt.basis.glb");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("house_rt.semantic.glb"), std::string::npos) << m;
+    EXPECT_NE(m.find("is not in house_rt.semantic.txt"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  write_text(dir / "house_rt.semantic.txt", "id,colour,category,region\n" + txt.substr(26));
+  try {
+    load_scene(dir / "house_rt.basis.glb");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("house_rt.semantic.txt: line 1"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
 }

@@ -5,6 +5,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
 #include <beyond/core/text.hpp>
+#include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/name_patterns.hpp>
 
@@ -158,6 +159,12 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
                        "is a folder without " + std::string(kReplicaMesh) +
                            " (pass a mesh file, a Replica scene folder, or use a dataset command)");
     return load_replica(folder);
+  }
+  if (lower_ascii(path.extension().string()) == ".glb" && !is_file(sidecar_path_for(path)) &&
+      is_file(hm3d_semantic_txt_for(path))) {
+    Scene scene = load_hm3d(path);
+    scene.validate(path.string());
+    return scene;
   }
   std::vector<std::string> names, elements;
   std::vector<int32_t> tri_names, tri_elements, element_parents;

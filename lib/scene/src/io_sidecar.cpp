@@ -204,6 +204,7 @@ void apply_sidecar(Scene& scene, const fs::path& sidecar_path,
 
   const std::string up = root.get_or<std::string>("up", "y");
   if (up != "y" && up != "z") root["up"].fail("expected \"y\" or \"z\", got '" + up + "'");
+  const bool open_sky_walkable = root.get_or<bool>("open_sky_walkable", true);
 
   // Parse everything before touching the scene, so a bad sidecar leaves it unchanged.
   std::vector<Floor> floors = read_floors(root);
@@ -230,6 +231,7 @@ void apply_sidecar(Scene& scene, const fs::path& sidecar_path,
   scene.rooms = std::move(rooms);
   scene.floors = std::move(floors);
   scene.doors = std::move(doors);
+  scene.open_sky_walkable = open_sky_walkable;
   scene.recompute_object_boxes();
 }
 
@@ -278,6 +280,9 @@ std::string encode_sidecar(const Scene& scene, const std::vector<MeshObject>& me
   ordered_json mo = ordered_json::object();
   for (const auto& [name, oid] : mesh_objects) mo[name] = oid;
   j["mesh_objects"] = mo;
+  // Written only where it is not Habitat's reading (an IFC model's), so other sidecars keep
+  // their bytes.
+  if (!scene.open_sky_walkable) j["open_sky_walkable"] = false;
   return j.dump(2, ' ', false, ordered_json::error_handler_t::strict) + "\n";
 }
 

@@ -1,0 +1,58 @@
+// beyond export-scene --scene FILE --layout beyond|hm3d --out DIR: writes a scene (any that
+// load_scene reads) in another layout, for Habitat users and for round-trip checks.
+#include "command.hpp"
+
+#include <beyond/core/error.hpp>
+#include <beyond/core/log.hpp>
+#include <beyond/scene/hm3d.hpp>
+#include <beyond/scene/io.hpp>
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace beyond::cli {
+namespace {
+
+struct Options {
+  std::string scene;
+  std::string layout;
+  std::string out;
+  std::string doors = "open";
+};
+
+int run(const Options& o) {
+  LoadOptions lo;
+  lo.doors = door_mode_from_string(o.doors);
+  const Scene scene = load_scene(o.scene, lo);
+  fs::path written;
+  if (o.layout == "hm3d") {
+    save_hm3d(scene, o.out);
+    written = fs::path(o.out) / (scene.id + ".semantic.txt");
+  } else {
+    save_scene(scene, o.out);
+    written = sidecar_path_for(fs::path(o.out) / (scene.id + ".glb"));
+  }
+  std::cout << "exported " << scene.id << " (" << scene.objects.size() << " objects, "
+            << scene.num_triangles() << " triangles) as " << o.layout << " -> " << written.string()
+            << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace beyond::cli
+
+BEYOND_COMMAND(
+    export_scene, "export-scene",
+    "Write a scene in another layout: beyond (glb + semantic sidecar) or hm3d", [](CLI::App& sub) {
+      auto o = std::make_shared<beyond::cli::Options>();
+      sub.add_option("--scene,scene", o->scene, "Scene file or Replica-layout folder")->required();
+      sub.add_option("--layout", o->layout,
+                     "beyond: <id>.glb + <id>.semantic.json; hm3d: <id>.glb + "
+                     "<id>.semantic.glb + <id>.semantic.txt")
+          ->required()
+          ->check(CLI::IsMember({"beyond", "hm3d"}));
+      sub.add_option("--out", o->out, "Output folder")->required();
+      beyond::cli::add_doors_option(sub, o->doors);
+      return [=] { return beyond::cli::run(*o); };
+    });

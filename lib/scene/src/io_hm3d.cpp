@@ -1,0 +1,197 @@
+// The HM3D scene layout, as habitat-sim reads it (docs/real-buildings.md): <scene>.glb (or
+// <scene>.basis.glb) to render, <scene>.semantic.glb with each object's vertices in a colour of
+// its own, and <scene>.semantic.txt naming each colour's object, category and region.
+#include "io_internal.hpp"
+
+#include <beyond/core/error.hpp>
+#include <beyond/scene/hm3d.hpp>
+#include <beyond/scene/io.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace beyond {
+
+namespace {
+
+constexpr const char* kHm3dHeader = "HM3D Semantic Annotations";
+
+/// The file name with ".glb" and a ".basis" before it removed: habitat-sim's
+/// %%CONFIG_NAME_AS_ASSET_FILENAME%% (TEEsavR23oF.basis.glb -> TEEsavR23oF).
+std::string hm3d_base(const fs::path& glb) {
+  std::string base = glb.stem().string();
+  const std::string basis = ".basis";
+  if (base.size() > basis.size() &&
+      base.compare(base.size() - basis.size(), basis.size(), basis) == 0)
+    base.resize(base.size() - basis.size());
+  return base;
+}
+
+/// 8-bit sRGB channel -> the linear value a glTF COLOR_0 stores for it, and back (rounded), as
+/// habitat-sim converts a semantic mesh's vertex colours before looking them up.
+float srgb_to_linear(int c8) {
+  const double c = c8 / 255.0;
+  return static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+}
+int linear_to_srgb(float linear) {
+  const double l = std::clamp(static_cast<double>(linear), 0.0, 1.0);
+  const double c = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
+  return static_cast<int>(std::lround(c * 255.0));
+}
+
+/// Our houses' objects take the colour of their id (an id < 2^24, never black: black is id 0).
+uint32_t colour_of(int id) {
+  return static_cast<uint32_t>(id) & 0xffffffu;
+}
+
+std::string hex(uint32_t rgb) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%06X", rgb);
+  return buf;
+}
+
+struct Hm3dObject {
+  int id = 0;
+  std::string category;
+  int region = -1;
+};
+
+/// Reads <scene>.semantic.txt: the header line, then `id,RRGGBB,"category",region` per object.
+std::map<uint32_t, Hm3dObject> read_semantic_txt(const fs::path& path) {
+  std::istringstream in(read_file(path));
+  std::string line;
+  if (!std::getline(in, line) || line.find(kHm3dHeader) == std::string::npos)
+    throw InputError(path.string(), "line 1", "is not \"" + std::string(kHm3dHeader) + "\"");
+  std::map<uint32_t, Hm3dObject> by_colour;
+  std::map<int, int> ids;  // id -> line
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const std::string where = "line " + std::to_string(n);
+    // The category is quoted and may hold commas: split at the quotes, as habitat-sim does.
+    const size_t q0 = line.find('"'), q1 = line.rfind('"');
+    if (q0 == std::string::npos || q1 == q0)
+      throw InputError(path.string(), where, "expected id,RRGGBB,\"category\",region");
+    const std::string head = line.substr(0, q0), tail = line.substr(q1 + 1);
+    Hm3dObject o;
+    o.category = line.substr(q0 + 1, q1 - q0 - 1);
+    unsigned long rgb = 0;
+    int id = 0, used = 0;
+    char hexbuf[7] = {0};
+    if (std::sscanf(head.c_str(), "%d,%6[0-9A-Fa-f],%n", &id, hexbuf, &used) != 2 ||
+        static_cast<size_t>(used) != head.size() || std::string(hexbuf).size() != 6)
+      throw InputError(path.string(), where, "expected id,RRGGBB,\"category\",region");
+    rgb = std::stoul(hexbuf, nullptr, 16);
+    int region = 0;
+    used = 0;
+    if (std::sscanf(tail.c_str(), ",%d%n", &region, &used) != 1 ||
+        static_cast<size_t>(used) != tail.size())
+      throw InputError(path.string(), where, "expected a region id after the category");
+    if (id <= 0) throw InputError(path.string(), where, "object id must be > 0");
+    if (o.category.empty()) throw InputError(path.string(), where, "empty category");
+    o.id = id;
+    o.region = region;
+    if (rgb == 0) throw InputError(path.string(), where, "colour 000000 is object 0 (Unknown)");
+    if (!ids.emplace(id, n).second)
+      throw InputError(
+          path.string(), where,
+          "duplicate object id " + std::to_string(id) + " (line " + std::to_string(ids[id]) + ")");
+    if (!by_colour.emplace(static_cast<uint32_t>(rgb), o).second)
+      throw InputError(path.string(), where, "duplicate colour " + hex(static_cast<uint32_t>(rgb)));
+  }
+  return by_colour;
+}
+
+}  // namespace
+
+fs::path hm3d_semantic_txt_for(const fs::path& glb) {
+  return glb.parent_path() / (hm3d_base(glb) + ".semantic.txt");
+}
+
+Scene load_hm3d(const fs::path& glb) {
+  const fs::path txt = hm3d_semantic_txt_for(glb);
+  const fs::path mesh = glb.parent_path() / (hm3d_base(glb) + ".semantic.glb");
+  const std::map<uint32_t, Hm3dObject> table = read_semantic_txt(txt);
+  if (!fs::exists(mesh)) throw InputError(txt.string(), "", "has no " + mesh.filename().string());
+  Scene scene = load_mesh_assimp(mesh);
+  scene.id = hm3d_base(glb);
+  if (scene.colors.size() != scene.positions.size())
+    throw InputError(mesh.string(), "COLOR_0",
+                     "has no vertex colours to read the objects from (objects drawn in a texture, "
+                     "habitat-sim's has_semantic_textures, are not read)");
+  std::map<int, SceneObject> objects;
+  for (const auto& [rgb, o] : table) {
+    SceneObject obj;
+    obj.id = o.id;
+    obj.category = o.category;
+    obj.name = o.category + "_" + std::to_string(o.id);
+    obj.room_id = o.region;
+    objects.emplace(o.id, obj);
+  }
+  scene.triangle_object.assign(scene.triangles.size(), 0);
+  for (size_t t = 0; t < scene.triangles.size(); ++t) {
+    // A triangle is its first vertex's object (the semantic mesh keeps objects' vertices apart).
+    const Vec3f& c = scene.colors[static_cast<size_t>(scene.triangles[t][0])];
+    const uint32_t rgb = static_cast<uint32_t>(linear_to_srgb(c.x()) << 16) |
+                         static_cast<uint32_t>(linear_to_srgb(c.y()) << 8) |
+                         static_cast<uint32_t>(linear_to_srgb(c.z()));
+    if (rgb == 0) continue;  // Unknown: structure
+    const auto it = table.find(rgb);
+    if (it == table.end())
+      throw InputError(mesh.string(), "triangle " + std::to_string(t),
+                       "vertex colour " + hex(rgb) + " is not in " + txt.filename().string());
+    scene.triangle_object[t] = it->second.id;
+  }
+  // Its colours are the objects' codes, not what a camera sees: a neutral grey instead.
+  scene.colors.assign(scene.positions.size(), Vec3f(0.7f, 0.7f, 0.7f));
+  for (const auto& [id, o] : objects) scene.objects.push_back(o);
+  scene.recompute_object_boxes();
+  return scene;
+}
+
+void save_hm3d(const Scene& scene, const fs::path& dir) {
+  if (scene.id.empty() || scene.id.find_first_of("/\\") != std::string::npos)
+    throw Error("cannot save scene: invalid scene id '" + scene.id + "'");
+  const fs::path glb = dir / (scene.id + ".glb");
+  scene.validate(glb.string());
+  // The semantic mesh: every triangle with vertices of its own, in its object's colour.
+  Scene sem;
+  sem.id = scene.id;
+  sem.triangles.reserve(scene.triangles.size());
+  const bool normals = scene.normals.size() == scene.positions.size();
+  for (size_t t = 0; t < scene.triangles.size(); ++t) {
+    const int id = scene.triangle_object[t];
+    if (id < 0 || id > 0xffffff) throw Error("cannot save scene: object id over 2^24");
+    const uint32_t rgb = id == 0 ? 0u : colour_of(id);
+    const Vec3f c(srgb_to_linear(static_cast<int>(rgb >> 16)),
+                  srgb_to_linear(static_cast<int>((rgb >> 8) & 0xff)),
+                  srgb_to_linear(static_cast<int>(rgb & 0xff)));
+    const int base = static_cast<int>(sem.positions.size());
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<size_t>(scene.triangles[t][k]);
+      sem.positions.push_back(scene.positions[v]);
+      if (normals) sem.normals.push_back(scene.normals[v]);
+      sem.colors.push_back(c);
+    }
+    sem.triangles.emplace_back(base, base + 1, base + 2);
+    sem.triangle_object.push_back(id);
+  }
+  std::string txt = std::string(kHm3dHeader) + "\n";
+  for (const SceneObject& o : scene.objects) {
+    if (o.category.find('"') != std::string::npos)
+      throw Error("cannot save scene: category '" + o.category + "' holds a double quote");
+    txt += std::to_string(o.id) + "," + hex(colour_of(o.id)) + ",\"" + o.category + "\"," +
+           std::to_string(o.room_id) + "\n";
+  }
+  // Encode everything before writing anything, so a bad scene leaves nothing behind.
+  const std::string render = io_detail::encode_glb(scene, nullptr);
+  const std::string semantic = io_detail::encode_glb(sem, nullptr);
+  write_file_atomic(glb, render);
+  write_file_atomic(dir / (scene.id + ".semantic.glb"), semantic);
+  write_file_atomic(dir / (scene.id + ".semantic.txt"), txt);
+}
+
+}  // namespace beyond
