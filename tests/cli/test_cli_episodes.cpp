@@ -254,6 +254,22 @@ TEST(CliEpisodes, ExportSceneWritesLayoutsThatEveryCommandReadsBackAlike) {
           (w / "eps").string() + " --seed 1");
   ASSERT_EQ(gen.rc, 0) << gen.err;
   EXPECT_NE((gen.out + gen.err).find("1 scene(s)"), std::string::npos) << gen.out << gen.err;
+  // Habitat's default prefix on the scene ids: eval and report find the scene all the same.
+  const fs::path content = w / "eps/set1/content/house_00.json.gz";
+  json d = read_json(content);
+  ASSERT_FALSE(d["episodes"].empty());
+  const std::string id = d["episodes"][0]["scene_id"];
+  EXPECT_EQ(id, "hm3d/house_00.glb");  // relative to the folder above the scenes' folder
+  for (json& e : d["episodes"]) e["scene_id"] = "data/scene_datasets/" + id;
+  write_json(content, d);
+  const CliResult ev = run("-q eval --episodes " + (w / "eps/set1").string() +
+                           " --pipeline oracle --max-episodes 4 --scenes-dir " + w.string() +
+                           " --out " + (w / "run").string() + " --seed 1");
+  ASSERT_EQ(ev.rc, 0) << ev.err;
+  const CliResult rep = run("report --no-plots --no-maps --runs " + (w / "run").string() +
+                            " --out " + (w / "rep").string());
+  ASSERT_EQ(rep.rc, 0) << rep.err;
+  EXPECT_EQ(rep.err.find("not found"), std::string::npos) << rep.err;
 
   // An IFC model as a glb and a sidecar keeps its objects and its reading of the open sky.
   const std::string fzk = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";

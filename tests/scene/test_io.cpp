@@ -586,6 +586,9 @@ TEST(Hm3dLayout, AGeneratedHouseRoundTripsItsObjectsCategoriesAndRegions) {
   // habitat-sim's name for the render mesh: <scene>.basis.glb beside <scene>.semantic.*.
   fs::rename(dir / "house_rt.glb", dir / "house_rt.basis.glb");
   expect_same(load_scene(dir / "house_rt.basis.glb"));
+  // Both render meshes beside one semantic text are one scene in a folder listing.
+  fs::copy_file(dir / "house_rt.basis.glb", dir / "house_rt.glb");
+  EXPECT_EQ(list_scenes(dir), std::vector<fs::path>{dir / "house_rt.basis.glb"});
 
   // A category may hold commas (habitat-sim splits the line at its quotes).
   const std::string txt = read_file(dir / "house_rt.semantic.txt");
@@ -618,5 +621,53 @@ TEST(Hm3dLayout, AGeneratedHouseRoundTripsItsObjectsCategoriesAndRegions) {
     EXPECT_NE(std::string(e.what()).find("house_rt.semantic.txt: line 1"), std::string::npos)
         << e.what();
   }
+  fs::remove_all(dir);
+}
+
+TEST(Hm3dLayout, EveryBadLineOfTheSemanticTextIsOneLineNamingTheFileAndTheLine) {
+  const fs::path dir = temp_dir("hm3d_bad");
+  Scene s = sample_scene();  // objects 3 and 7 have triangles, 11 none
+  save_hm3d(s, dir);
+  const fs::path glb = dir / "house_t.glb", txt = dir / "house_t.semantic.txt";
+  const std::string header = "HM3D Semantic Annotations\n";
+  const std::string good3 = "3,000003,\"chair\",1\n", good7 = "7,000007,\"bed\",-1\n";
+  // Trailing blanks and CRLF line ends are read.
+  write_text(txt, header + "3,000003,\"chair\",1 \r\n" + good7);
+  EXPECT_EQ(load_scene(glb).objects.size(), 2u);
+  const struct {
+    std::string line, message;
+  } cases[] = {
+      {"3,000003,chair,1", "expected id,RRGGBB,\"category\",region"},
+      {"3,000003,\"chair,1", "expected id,RRGGBB,\"category\",region"},
+      {"3,00003,\"chair\",1", "expected id,RRGGBB,\"category\",region"},
+      {"3,00G003,\"chair\",1", "is not 6 hexadecimal digits"},
+      {"4294967299,000003,\"chair\",1", "is not an integer in [1, 2^31)"},
+      {"0,000003,\"chair\",1", "is not an integer in [1, 2^31)"},
+      {"3,000003,\"chair\",x", "region \"x\" is not an integer"},
+      {"3,000003,\"chair\",99999999999", "is not an integer in [-1, 2^31)"},
+      {"3,000003,\"chair\"", "expected a region id after the category"},
+      {"3,000003,\"\",1", "empty category"},
+      {"3,000000,\"chair\",1", "colour 000000 is object 0"},
+      {"7,000003,\"chair\",1", "duplicate object id 7 (line 2)"},
+      {"8,000007,\"chair\",1", "duplicate colour 000007"},
+  };
+  for (const auto& c : cases) {
+    write_text(txt, header + good7 + c.line + "\n" + good3);
+    try {
+      load_scene(glb);
+      ADD_FAILURE() << "no error for " << c.line;
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("house_t.semantic.txt: line 3"), std::string::npos) << c.line << ": " << m;
+      EXPECT_NE(m.find(c.message), std::string::npos) << c.line << ": " << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  }
+  write_text(txt, "");
+  EXPECT_THROW(load_scene(glb), InputError);
+  // Ids that no 24-bit colour can carry are refused at export, not written to fail later.
+  s.objects.push_back(s.objects.front());
+  s.objects.back().id = 1 << 24;
+  EXPECT_THROW(save_hm3d(s, temp_dir("hm3d_big")), Error);
   fs::remove_all(dir);
 }

@@ -284,7 +284,7 @@ TEST(NamePatterns, FzkHausDoorsAreLeftOutFilledOrKeptAndItsRoofIsNoFloor) {
   size_t doors = 0, door_triangles = 0;
   for (const NamedElement& e : elements)
     if (e.match.kind == NameKind::Door) ++doors, door_triangles += e.triangles;
-  EXPECT_GE(doors, 4u);                     // the front door and the inner doors (IfcDoor)
+  EXPECT_EQ(doors, 5u);  // the front and patio doors, three inner doors (IfcDoor)
   const Scene open = load_scene(kFzkHaus);  // DoorMode::Open, the default
   EXPECT_EQ(open.num_triangles() + door_triangles, kept.num_triangles());
   LoadOptions closed;

@@ -10,6 +10,7 @@
 #include <beyond/scene/categories.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/stats.hpp>
+#include <beyond/task/scene_path.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -91,7 +92,7 @@ std::optional<json> scene_stats(const ReportOptions& o, const LoadedRuns& runs) 
   for (const auto& r : runs.records) {
     if (paths.count(r.scene)) continue;
     const RunInfo& run = runs.runs[static_cast<size_t>(r.run)];
-    paths[r.scene] = fs::path(run.scenes_dir) / r.scene_id;
+    paths[r.scene] = scene_path(run.scenes_dir, r.scene_id);
   }
   json arr = json::array();
   const CategoryTable cats = CategoryTable::thesis_default();
@@ -263,7 +264,7 @@ void make_maps(const ReportOptions& o, const LoadedRuns& runs, std::vector<Figur
       if (which == 1 && r == pick.first) continue;  // a single episode
       const RunInfo& run = runs.runs[static_cast<size_t>(r->run)];
       EpisodeMapRequest q;
-      q.scene_file = fs::path(run.scenes_dir) / r->scene_id;
+      q.scene_file = scene_path(run.scenes_dir, r->scene_id);
       q.episodes = run.episodes;
       q.scene_id = r->scene_id;
       q.episode_id = r->episode_id;

@@ -164,6 +164,8 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
       is_file(hm3d_semantic_txt_for(path))) {
     Scene scene = load_hm3d(path);
     scene.validate(path.string());
+    if (options.require_semantics && scene.objects.empty())
+      throw InputError(hm3d_semantic_txt_for(path).string(), "", "lists no objects");
     return scene;
   }
   std::vector<std::string> names, elements;
@@ -261,11 +263,15 @@ std::vector<fs::path> list_scenes(const fs::path& dataset_dir) {
       if (stem.size() > 9 && stem.compare(stem.size() - 9, 9, end) == 0) return true;
     return false;
   };
+  // An HM3D scene's <scene>.basis.glb and <scene>.glb are one scene (the first, by name, is kept).
   for (const auto& ext : mesh_extensions())
     for (const auto& p : entries)
       if (is_file(p) && lower_ascii(p.extension().string()) == ext &&
-          !semantic_mesh(p.stem().string()))
-        meshes.emplace(p.stem().string(), p);
+          !semantic_mesh(p.stem().string())) {
+        const bool hm3d = ext == ".glb" && is_file(hm3d_semantic_txt_for(p));
+        meshes.emplace(hm3d ? hm3d_semantic_txt_for(p).stem().stem().string() : p.stem().string(),
+                       p);
+      }
   for (const auto& [id, p] : meshes) out.push_back(p);
   if (!out.empty()) return out;
   throw InputError(dataset_dir.string(), "",

@@ -4,13 +4,16 @@
 #include "io_internal.hpp"
 
 #include <beyond/core/error.hpp>
+#include <beyond/core/json_util.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace beyond {
@@ -59,6 +62,15 @@ struct Hm3dObject {
   int region = -1;
 };
 
+/// An integer in [lo, hi] that is all of `text`, or nothing.
+std::optional<int> whole_int(const std::string& text, int lo, int hi) {
+  long long v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || text.empty() || v < lo || v > hi) return std::nullopt;
+  return static_cast<int>(v);
+}
+
 /// Reads <scene>.semantic.txt: the header line, then `id,RRGGBB,"category",region` per object.
 std::map<uint32_t, Hm3dObject> read_semantic_txt(const fs::path& path) {
   std::istringstream in(read_file(path));
@@ -68,39 +80,41 @@ std::map<uint32_t, Hm3dObject> read_semantic_txt(const fs::path& path) {
   std::map<uint32_t, Hm3dObject> by_colour;
   std::map<int, int> ids;  // id -> line
   for (int n = 2; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+      line.pop_back();
     if (line.empty()) continue;
     const std::string where = "line " + std::to_string(n);
+    auto fail = [&](const std::string& why) -> void {
+      throw InputError(path.string(), where, why);
+    };
     // The category is quoted and may hold commas: split at the quotes, as habitat-sim does.
     const size_t q0 = line.find('"'), q1 = line.rfind('"');
-    if (q0 == std::string::npos || q1 == q0)
-      throw InputError(path.string(), where, "expected id,RRGGBB,\"category\",region");
+    if (q0 == std::string::npos || q1 == q0) fail("expected id,RRGGBB,\"category\",region");
     const std::string head = line.substr(0, q0), tail = line.substr(q1 + 1);
+    // head: "<id>,<RRGGBB>," and tail: ",<region>"
+    const size_t comma = head.find(',');
+    if (comma == std::string::npos || head.size() != comma + 8 || head.back() != ',')
+      fail("expected id,RRGGBB,\"category\",region");
+    const std::string hex6 = head.substr(comma + 1, 6);
+    if (hex6.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+      fail("colour \"" + hex6 + "\" is not 6 hexadecimal digits");
+    const std::optional<int> id = whole_int(head.substr(0, comma), 1, 0x7fffffff);
+    if (!id) fail("object id \"" + head.substr(0, comma) + "\" is not an integer in [1, 2^31)");
+    if (tail.empty() || tail[0] != ',') fail("expected a region id after the category");
+    const std::optional<int> region = whole_int(tail.substr(1), -1, 0x7fffffff);
+    if (!region) fail("region \"" + tail.substr(1) + "\" is not an integer in [-1, 2^31)");
     Hm3dObject o;
+    o.id = *id;
+    o.region = *region;
     o.category = line.substr(q0 + 1, q1 - q0 - 1);
-    unsigned long rgb = 0;
-    int id = 0, used = 0;
-    char hexbuf[7] = {0};
-    if (std::sscanf(head.c_str(), "%d,%6[0-9A-Fa-f],%n", &id, hexbuf, &used) != 2 ||
-        static_cast<size_t>(used) != head.size() || std::string(hexbuf).size() != 6)
-      throw InputError(path.string(), where, "expected id,RRGGBB,\"category\",region");
-    rgb = std::stoul(hexbuf, nullptr, 16);
-    int region = 0;
-    used = 0;
-    if (std::sscanf(tail.c_str(), ",%d%n", &region, &used) != 1 ||
-        static_cast<size_t>(used) != tail.size())
-      throw InputError(path.string(), where, "expected a region id after the category");
-    if (id <= 0) throw InputError(path.string(), where, "object id must be > 0");
-    if (o.category.empty()) throw InputError(path.string(), where, "empty category");
-    o.id = id;
-    o.region = region;
-    if (rgb == 0) throw InputError(path.string(), where, "colour 000000 is object 0 (Unknown)");
-    if (!ids.emplace(id, n).second)
-      throw InputError(
-          path.string(), where,
-          "duplicate object id " + std::to_string(id) + " (line " + std::to_string(ids[id]) + ")");
-    if (!by_colour.emplace(static_cast<uint32_t>(rgb), o).second)
-      throw InputError(path.string(), where, "duplicate colour " + hex(static_cast<uint32_t>(rgb)));
+    if (o.category.empty()) fail("empty category");
+    if (!is_valid_utf8(o.category)) fail("the category is not valid UTF-8");
+    const auto rgb = static_cast<uint32_t>(std::stoul(hex6, nullptr, 16));
+    if (rgb == 0) fail("colour 000000 is object 0 (Unknown)");
+    if (!ids.emplace(o.id, n).second)
+      fail("duplicate object id " + std::to_string(o.id) + " (line " + std::to_string(ids[o.id]) +
+           ")");
+    if (!by_colour.emplace(rgb, o).second) fail("duplicate colour " + hex(rgb));
   }
   return by_colour;
 }
@@ -132,6 +146,7 @@ Scene load_hm3d(const fs::path& glb) {
     objects.emplace(o.id, obj);
   }
   scene.triangle_object.assign(scene.triangles.size(), 0);
+  scene.validate(mesh.string());  // index ranges before the colours are read through them
   for (size_t t = 0; t < scene.triangles.size(); ++t) {
     // A triangle is its first vertex's object (the semantic mesh keeps objects' vertices apart).
     const Vec3f& c = scene.colors[static_cast<size_t>(scene.triangles[t][0])];
@@ -141,8 +156,10 @@ Scene load_hm3d(const fs::path& glb) {
     if (rgb == 0) continue;  // Unknown: structure
     const auto it = table.find(rgb);
     if (it == table.end())
-      throw InputError(mesh.string(), "triangle " + std::to_string(t),
-                       "vertex colour " + hex(rgb) + " is not in " + txt.filename().string());
+      throw InputError(
+          mesh.string(), "triangle " + std::to_string(t),
+          "vertex colour " + hex(rgb) + " is not in " + txt.filename().string() +
+              (rgb == 0xffffff ? " (a part of the mesh without vertex colours?)" : ""));
     scene.triangle_object[t] = it->second.id;
   }
   // Its colours are the objects' codes, not what a camera sees: a neutral grey instead.
@@ -153,8 +170,17 @@ Scene load_hm3d(const fs::path& glb) {
 }
 
 void save_hm3d(const Scene& scene, const fs::path& dir) {
-  if (scene.id.empty() || scene.id.find_first_of("/\\") != std::string::npos)
+  if (scene.id.empty() || scene.id.find_first_of("/\\") != std::string::npos || scene.id == "." ||
+      scene.id == "..")
     throw Error("cannot save scene: invalid scene id '" + scene.id + "'");
+  for (const SceneObject& o : scene.objects) {
+    if (o.id <= 0 || o.id > 0xffffff)
+      throw Error("cannot save scene '" + scene.id + "' as HM3D: object id " +
+                  std::to_string(o.id) + " does not fit a 24-bit colour");
+    if (o.category.find_first_of("\"\r\n") != std::string::npos)
+      throw Error("cannot save scene '" + scene.id + "' as HM3D: category '" + o.category +
+                  "' holds a double quote or a line break");
+  }
   const fs::path glb = dir / (scene.id + ".glb");
   scene.validate(glb.string());
   // The semantic mesh: every triangle with vertices of its own, in its object's colour.
@@ -164,7 +190,6 @@ void save_hm3d(const Scene& scene, const fs::path& dir) {
   const bool normals = scene.normals.size() == scene.positions.size();
   for (size_t t = 0; t < scene.triangles.size(); ++t) {
     const int id = scene.triangle_object[t];
-    if (id < 0 || id > 0xffffff) throw Error("cannot save scene: object id over 2^24");
     const uint32_t rgb = id == 0 ? 0u : colour_of(id);
     const Vec3f c(srgb_to_linear(static_cast<int>(rgb >> 16)),
                   srgb_to_linear(static_cast<int>((rgb >> 8) & 0xff)),
@@ -181,8 +206,6 @@ void save_hm3d(const Scene& scene, const fs::path& dir) {
   }
   std::string txt = std::string(kHm3dHeader) + "\n";
   for (const SceneObject& o : scene.objects) {
-    if (o.category.find('"') != std::string::npos)
-      throw Error("cannot save scene: category '" + o.category + "' holds a double quote");
     txt += std::to_string(o.id) + "," + hex(colour_of(o.id)) + ",\"" + o.category + "\"," +
            std::to_string(o.room_id) + "\n";
   }

@@ -55,8 +55,9 @@ struct Scene {
   std::vector<Floor> floors;
   std::vector<Door> doors;  ///< known for generated houses; may be empty
   /// Whether a surface with nothing above it (the open sky) can be walked on. True, as in
-  /// Habitat, for scans and generated houses; false for an IFC building model, whose roof tops
-  /// are modelled and are no floor (load_scene; the navmesh leaves them out).
+  /// Habitat, for scans and generated houses; false for a model whose objects come from its
+  /// node names when those carry IFC classes (its roof tops are no floor), or when its sidecar
+  /// says "open_sky_walkable": false. NavMesh::build leaves such surfaces out.
   bool open_sky_walkable = true;
 
   size_t num_triangles() const { return triangles.size(); }
