@@ -1,11 +1,13 @@
-// beyond export-scene --scene FILE --layout beyond|hm3d --out DIR: writes a scene (any that
-// load_scene reads) in another layout, for Habitat users and for round-trip checks.
+// beyond export-scene --scene FILE --layout beyond|hm3d|mp3d|replica --out DIR: writes a scene (any
+// that load_scene reads) in another layout, for Habitat users and for round-trip checks.
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/mp3d.hpp>
+#include <beyond/scene/replica.hpp>
 
 #include <iostream>
 #include <memory>
@@ -29,6 +31,12 @@ int run(const Options& o) {
   if (o.layout == "hm3d") {
     save_hm3d(scene, o.out);
     written = fs::path(o.out) / (scene.id + ".semantic.txt");
+  } else if (o.layout == "mp3d") {
+    save_mp3d(scene, o.out);
+    written = fs::path(o.out) / (scene.id + ".house");
+  } else if (o.layout == "replica") {
+    save_replica(scene, o.out);
+    written = fs::path(o.out) / scene.id / "habitat/info_semantic.json";
   } else {
     save_scene(scene, o.out);
     written = sidecar_path_for(fs::path(o.out) / (scene.id + ".glb"));
@@ -44,14 +52,17 @@ int run(const Options& o) {
 
 BEYOND_COMMAND(
     export_scene, "export-scene",
-    "Write a scene in another layout: beyond (glb + semantic sidecar) or hm3d", [](CLI::App& sub) {
+    "Write a scene in another layout: beyond (glb + semantic sidecar), hm3d, mp3d or replica",
+    [](CLI::App& sub) {
       auto o = std::make_shared<beyond::cli::Options>();
       sub.add_option("--scene,scene", o->scene, "Scene file or Replica-layout folder")->required();
       sub.add_option("--layout", o->layout,
                      "beyond: <id>.glb + <id>.semantic.json; hm3d: <id>.glb + "
-                     "<id>.semantic.glb + <id>.semantic.txt")
+                     "<id>.semantic.glb + <id>.semantic.txt; mp3d: <id>.glb + "
+                     "<id>_semantic.ply + <id>.house; replica: <id>/habitat/mesh_semantic.ply + "
+                     "info_semantic.json")
           ->required()
-          ->check(CLI::IsMember({"beyond", "hm3d"}));
+          ->check(CLI::IsMember({"beyond", "hm3d", "mp3d", "replica"}));
       sub.add_option("--out", o->out, "Output folder")->required();
       beyond::cli::add_doors_option(sub, o->doors);
       return [=] { return beyond::cli::run(*o); };

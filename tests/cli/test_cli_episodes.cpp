@@ -247,6 +247,16 @@ TEST(CliEpisodes, ExportSceneWritesLayoutsThatEveryCommandReadsBackAlike) {
   const json back = stats((w / "hm3d/house_00.glb").string());
   EXPECT_EQ(back["objects"], original["objects"]);
   EXPECT_EQ(back["goal_counts"], original["goal_counts"]);
+  ASSERT_EQ(
+      run("export-scene --scene " + house + " --layout replica --out " + (w / "replica").string())
+          .rc,
+      0);
+  EXPECT_EQ(stats((w / "replica/house_00").string())["goal_counts"], original["goal_counts"]);
+  ASSERT_EQ(
+      run("export-scene --scene " + house + " --layout mp3d --out " + (w / "mp3d").string()).rc, 0);
+  const json mp3d = stats((w / "mp3d/house_00.glb").string());
+  EXPECT_EQ(mp3d["goal_counts"], original["goal_counts"]);
+  EXPECT_EQ(mp3d["rooms"], original["rooms"]);
   // The folder lists the render mesh alone (not its semantic mesh), and episodes come from it.
   const CliResult gen =
       run("gen-episodes --scenes " + (w / "hm3d").string() + " --split test --spec " +
@@ -283,7 +293,7 @@ TEST(CliEpisodes, ExportSceneWritesLayoutsThatEveryCommandReadsBackAlike) {
   EXPECT_FALSE(json::parse(nav.out)["open_sky_walkable"].get<bool>());
 
   const CliResult bad =
-      run("export-scene --scene " + house + " --layout mp3d --out " + (w / "bad").string());
+      run("export-scene --scene " + house + " --layout gibson --out " + (w / "bad").string());
   EXPECT_EQ(bad.rc, 2);
   EXPECT_FALSE(fs::exists(w / "bad"));
 }

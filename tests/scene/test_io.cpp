@@ -2,7 +2,9 @@
 #include <beyond/core/io.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/mp3d.hpp>
 #include <beyond/scene/procgen.hpp>
+#include <beyond/scene/replica.hpp>
 
 #include <gtest/gtest.h>
 
@@ -669,5 +671,97 @@ TEST(Hm3dLayout, EveryBadLineOfTheSemanticTextIsOneLineNamingTheFileAndTheLine) 
   s.objects.push_back(s.objects.front());
   s.objects.back().id = 1 << 24;
   EXPECT_THROW(save_hm3d(s, temp_dir("hm3d_big")), Error);
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------- the Replica layout, written
+
+TEST(ReplicaLayout, AGeneratedHouseWrittenAsReplicaReadsBackWithItsObjectsAndGeometry) {
+  const fs::path dir = temp_dir("replica_out");
+  const Scene house = generate_house("house_rp", 7);
+  save_replica(house, dir);
+  const Scene back = load_scene(dir / "house_rp");  // the folder, as Replica ships a scene
+  EXPECT_EQ(back.id, "house_rp");
+  ASSERT_EQ(back.positions.size(), house.positions.size());
+  ASSERT_EQ(back.triangles.size(), house.triangles.size());
+  for (size_t v = 0; v < house.positions.size(); ++v) {
+    ASSERT_EQ(back.positions[v], house.positions[v]) << v;  // Z-up and back: exact
+    EXPECT_LE((back.colors[v] - house.colors[v]).cwiseAbs().maxCoeff(), 0.5f / 255 + 1e-6f) << v;
+  }
+  EXPECT_EQ(back.triangles, house.triangles);
+  EXPECT_EQ(back.triangle_object, house.triangle_object);
+  // Objects: those with triangles (Replica's reader keeps no others), same ids and categories.
+  std::map<int, std::string> with_triangles;
+  for (const int id : house.triangle_object)
+    if (id) with_triangles[id] = house.object(id)->category;
+  std::map<int, std::string> read;
+  for (const SceneObject& o : back.objects) read[o.id] = o.category;
+  EXPECT_EQ(read, with_triangles);
+  EXPECT_GT(read.size(), 5u);
+  const json info = read_json(dir / "house_rp/habitat/info_semantic.json");
+  EXPECT_EQ(info["objects"].size(), house.objects.size());
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------- the MP3D layout
+
+TEST(Mp3dLayout, AGeneratedHouseRoundTripsItsObjectsCategoriesRoomsAndLevels) {
+  const fs::path dir = temp_dir("mp3d");
+  const Scene house = generate_house("house_mp", 7);
+  save_mp3d(house, dir);
+  for (const char* f : {"house_mp.glb", "house_mp_semantic.ply", "house_mp.house"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_EQ(read_file(dir / "house_mp.house").substr(0, 10), "ASCII 1.1\n");
+  const Scene back = load_scene(dir / "house_mp.glb");
+  EXPECT_EQ(back.id, "house_mp");
+  ASSERT_EQ(back.positions.size(), house.positions.size());
+  for (size_t v = 0; v < house.positions.size(); ++v)
+    ASSERT_EQ(back.positions[v], house.positions[v]) << v;  // Z-up and back: exact
+  EXPECT_EQ(back.triangles, house.triangles);
+  EXPECT_EQ(back.triangle_object, house.triangle_object);  // generated ids are 1..N in order
+  ASSERT_EQ(back.objects.size(), house.objects.size());
+  for (size_t i = 0; i < house.objects.size(); ++i) {
+    EXPECT_EQ(back.objects[i].id, house.objects[i].id);
+    EXPECT_EQ(back.objects[i].category, house.objects[i].category);
+    EXPECT_EQ(back.objects[i].room_id, house.objects[i].room_id);
+  }
+  ASSERT_EQ(back.rooms.size(), house.rooms.size());
+  for (size_t i = 0; i < house.rooms.size(); ++i) {
+    const Room &a = house.rooms[i], &b = back.rooms[i];
+    EXPECT_EQ(b.id, a.id);
+    EXPECT_EQ(b.floor, a.floor);
+    // Matterport's region names, where they differ from ours.
+    const std::map<std::string, std::string> mp3d = {{"laundry", "laundryroom/mudroom"},
+                                                     {"entryway", "entryway/foyer/lobby"},
+                                                     {"storage", "utilityroom/toolroom"},
+                                                     {"pantry", "utilityroom/toolroom"}};
+    EXPECT_EQ(b.type, mp3d.count(a.type) ? mp3d.at(a.type) : a.type);
+    Aabb fa, fb;  // the layout keeps a room's box, not its outline
+    for (const Vec2f& p : a.footprint) fa.extend(Vec3f(p.x(), 0, p.y()));
+    for (const Vec2f& p : b.footprint) fb.extend(Vec3f(p.x(), 0, p.y()));
+    EXPECT_LT((fa.lo - fb.lo).norm() + (fa.hi - fb.hi).norm(), 1e-4f) << a.type;
+  }
+  ASSERT_EQ(back.floors.size(), house.floors.size());
+  for (size_t i = 0; i < house.floors.size(); ++i)
+    EXPECT_NEAR(back.floors[i].y, house.floors[i].y, 1e-6f);
+
+  // A face whose object the house file does not have: one line naming the PLY and the house.
+  const std::string text = read_file(dir / "house_mp.house");
+  const size_t last_o = text.rfind("\nO ");
+  write_text(dir / "house_mp.house",
+             text.substr(0, last_o + 1) + text.substr(text.find('\n', last_o + 1) + 1));
+  try {
+    load_scene(dir / "house_mp.glb");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("house_mp_semantic.ply"), std::string::npos) << m;
+    EXPECT_NE(m.find("is not an object of house_mp.house"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  write_text(dir / "house_mp.house", "ASCII 1.0\n");
+  EXPECT_THROW(load_scene(dir / "house_mp.glb"), InputError);
+  write_text(dir / "house_mp.house", "ASCII 1.1\nO 0 5 0 1 2 3\n");
+  EXPECT_THROW(load_scene(dir / "house_mp.glb"), InputError);  // too few fields, region 5
   fs::remove_all(dir);
 }

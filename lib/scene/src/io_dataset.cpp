@@ -7,6 +7,7 @@
 #include <beyond/core/text.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/mp3d.hpp>
 #include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
@@ -159,6 +160,14 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
                        "is a folder without " + std::string(kReplicaMesh) +
                            " (pass a mesh file, a Replica scene folder, or use a dataset command)");
     return load_replica(folder);
+  }
+  if (lower_ascii(path.extension().string()) == ".glb" && !is_file(sidecar_path_for(path)) &&
+      is_file(mp3d_house_for(path))) {
+    Scene scene = load_mp3d(path);
+    scene.validate(path.string());
+    if (options.require_semantics && scene.objects.empty())
+      throw InputError(mp3d_house_for(path).string(), "", "lists no objects");
+    return scene;
   }
   if (lower_ascii(path.extension().string()) == ".glb" && !is_file(sidecar_path_for(path)) &&
       is_file(hm3d_semantic_txt_for(path))) {

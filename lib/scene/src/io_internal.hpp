@@ -40,4 +40,12 @@ struct PlyMesh {
 /// out-of-range content. Coordinates are returned as stored (no axis change).
 PlyMesh read_ply(const fs::path& path);
 
+/// Ours (x, y, z), Y-up, in the Z-up frame of Replica and MP3D files: (x, -z, y), the inverse of
+/// the readers' (x, y, z) -> (x, z, -y).
+Vec3f to_zup(const Vec3f& p);
+/// A binary little-endian PLY of the scene in that Z-up frame: vertex x y z (float) and red green
+/// blue (uchar: the colours, or grey), faces as 3-index lists with an int object_id
+/// (face_object[t] for triangle t), as habitat's Replica and MP3D semantic meshes are.
+std::string encode_zup_ply(const Scene& scene, const std::vector<int32_t>& face_object);
+
 }  // namespace beyond::io_detail

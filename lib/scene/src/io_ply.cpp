@@ -399,4 +399,44 @@ PlyMesh read_ply(const fs::path& path) {
   return out;
 }
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "encode_zup_ply writes host-order values into a binary_little_endian PLY");
+
+Vec3f to_zup(const Vec3f& p) {
+  return Vec3f(p.x(), -p.z(), p.y());
+}
+
+std::string encode_zup_ply(const Scene& scene, const std::vector<int32_t>& face_object) {
+  if (face_object.size() != scene.triangles.size())
+    throw Error("encode_zup_ply: " + std::to_string(face_object.size()) + " face ids for " +
+                std::to_string(scene.triangles.size()) + " triangles");
+  auto put = [](std::string& out, const auto v) {
+    char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    out.append(b, sizeof v);
+  };
+  const bool colours = scene.colors.size() == scene.positions.size();
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                    std::to_string(scene.positions.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\n"
+                    "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                    "element face " +
+                    std::to_string(scene.triangles.size()) +
+                    "\nproperty list uchar int vertex_indices\nproperty int object_id\n"
+                    "end_header\n";
+  for (size_t v = 0; v < scene.positions.size(); ++v) {
+    const Vec3f p = to_zup(scene.positions[v]);
+    for (int k = 0; k < 3; ++k) put(ply, p[k]);
+    const Vec3f c = colours ? scene.colors[v] : Vec3f(0.7f, 0.7f, 0.7f);
+    for (int k = 0; k < 3; ++k)
+      ply.push_back(static_cast<char>(std::lround(std::clamp(c[k], 0.f, 1.f) * 255.f)));
+  }
+  for (size_t t = 0; t < scene.triangles.size(); ++t) {
+    ply.push_back(3);
+    for (int k = 0; k < 3; ++k) put(ply, static_cast<int32_t>(scene.triangles[t][k]));
+    put(ply, face_object[t]);
+  }
+  return ply;
+}
+
 }  // namespace beyond::io_detail
