@@ -763,5 +763,8 @@ TEST(Mp3dLayout, AGeneratedHouseRoundTripsItsObjectsCategoriesRoomsAndLevels) {
   EXPECT_THROW(load_scene(dir / "house_mp.glb"), InputError);
   write_text(dir / "house_mp.house", "ASCII 1.1\nO 0 5 0 1 2 3\n");
   EXPECT_THROW(load_scene(dir / "house_mp.glb"), InputError);  // too few fields, region 5
+  // Blank lines, also of spaces, are skipped; then the faces name objects it does not have.
+  write_text(dir / "house_mp.house", "ASCII 1.1\n   \n\t\nL 0 0 - 0 0 0 0 0 0 1 1 1\n");
+  EXPECT_THROW(load_scene(dir / "house_mp.glb"), InputError);
   fs::remove_all(dir);
 }

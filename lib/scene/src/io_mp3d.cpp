@@ -110,6 +110,7 @@ House read_house(const fs::path& path) {
     std::vector<std::string> tok;
     std::istringstream ls(line);
     for (std::string t; ls >> t;) tok.push_back(t);
+    if (tok.empty()) continue;  // blanks only
     auto need = [&](size_t count) {
       if (tok.size() < count)
         throw InputError(path.string(), where,
