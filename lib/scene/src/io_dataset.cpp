@@ -97,8 +97,7 @@ Scene load_replica(const fs::path& folder) {
   Scene scene = std::move(ply.scene);
   scene.id = replica_scene_id(folder);
   // Replica is Z-up: (x, y, z) -> (x, z, -y) gives Y-up, right-handed.
-  for (auto& p : scene.positions) p = Vec3f(p.x(), p.z(), -p.y());
-  for (auto& n : scene.normals) n = Vec3f(n.x(), n.z(), -n.y());
+  io_detail::zup_to_yup(scene);
 
   // Replica's id 0 is unlabelled surface: structure in our model. Only objects that own
   // triangles are kept (an object without geometry cannot be seen or reached).
@@ -161,21 +160,18 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
                            " (pass a mesh file, a Replica scene folder, or use a dataset command)");
     return load_replica(folder);
   }
-  if (lower_ascii(path.extension().string()) == ".glb" && !is_file(sidecar_path_for(path)) &&
-      is_file(mp3d_house_for(path))) {
-    Scene scene = load_mp3d(path);
-    scene.validate(path.string());
-    if (options.require_semantics && scene.objects.empty())
-      throw InputError(mp3d_house_for(path).string(), "", "lists no objects");
-    return scene;
-  }
-  if (lower_ascii(path.extension().string()) == ".glb" && !is_file(sidecar_path_for(path)) &&
-      is_file(hm3d_semantic_txt_for(path))) {
-    Scene scene = load_hm3d(path);
-    scene.validate(path.string());
-    if (options.require_semantics && scene.objects.empty())
-      throw InputError(hm3d_semantic_txt_for(path).string(), "", "lists no objects");
-    return scene;
+  // Habitat's layouts: a .glb without our sidecar, with an MP3D house file or an HM3D semantic
+  // text beside it.
+  if (lower_ascii(path.extension().string()) == ".glb" && !is_file(sidecar_path_for(path))) {
+    const bool mp3d = is_file(mp3d_house_for(path));
+    const fs::path descriptor = mp3d ? mp3d_house_for(path) : hm3d_semantic_txt_for(path);
+    if (mp3d || is_file(descriptor)) {
+      Scene scene = mp3d ? load_mp3d(path) : load_hm3d(path);
+      scene.validate(path.string());
+      if (options.require_semantics && scene.objects.empty())
+        throw InputError(descriptor.string(), "", "lists no objects");
+      return scene;
+    }
   }
   std::vector<std::string> names, elements;
   std::vector<int32_t> tri_names, tri_elements, element_parents;

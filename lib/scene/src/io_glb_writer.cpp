@@ -209,9 +209,7 @@ std::string encode_glb(const Scene& scene, std::vector<MeshObject>* mesh_objects
 }  // namespace io_detail
 
 void save_scene(const Scene& scene, const fs::path& dir) {
-  if (scene.id.empty() || scene.id.find_first_of("/\\") != std::string::npos || scene.id == "." ||
-      scene.id == "..")
-    throw Error("cannot save scene: invalid scene id '" + scene.id + "'");
+  io_detail::check_scene_id(scene);
   const fs::path glb_path = dir / (scene.id + ".glb");
   scene.validate(glb_path.string());
   // Encode both files before writing either, so a bad scene leaves nothing behind.

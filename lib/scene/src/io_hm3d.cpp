@@ -170,9 +170,7 @@ Scene load_hm3d(const fs::path& glb) {
 }
 
 void save_hm3d(const Scene& scene, const fs::path& dir) {
-  if (scene.id.empty() || scene.id.find_first_of("/\\") != std::string::npos || scene.id == "." ||
-      scene.id == "..")
-    throw Error("cannot save scene: invalid scene id '" + scene.id + "'");
+  io_detail::check_scene_id(scene);
   for (const SceneObject& o : scene.objects) {
     if (o.id <= 0 || o.id > 0xffffff)
       throw Error("cannot save scene '" + scene.id + "' as HM3D: object id " +

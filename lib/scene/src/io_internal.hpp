@@ -43,6 +43,11 @@ PlyMesh read_ply(const fs::path& path);
 /// Ours (x, y, z), Y-up, in the Z-up frame of Replica and MP3D files: (x, -z, y), the inverse of
 /// the readers' (x, y, z) -> (x, z, -y).
 Vec3f to_zup(const Vec3f& p);
+/// A Z-up file's positions and normals in our Y-up frame: (x, y, z) -> (x, z, -y), a rotation.
+void zup_to_yup(Scene& scene);
+/// Throws Error unless the scene id can name files: not empty, not "." or "..", and none of
+/// `forbidden` in it.
+void check_scene_id(const Scene& scene, const char* forbidden = "/\\");
 /// A binary little-endian PLY of the scene in that Z-up frame: vertex x y z (float) and red green
 /// blue (uchar: the colours, or grey), faces as 3-index lists with an int object_id
 /// (face_object[t] for triangle t), as habitat's Replica and MP3D semantic meshes are.

@@ -194,8 +194,7 @@ Scene load_mp3d(const fs::path& glb) {
     throw InputError(ply_path.string(), "element face", "has no object_id property");
   Scene scene = std::move(ply.scene);
   scene.id = glb.stem().string();
-  for (auto& p : scene.positions) p = Vec3f(p.x(), p.z(), -p.y());  // Z-up -> Y-up
-  for (auto& n : scene.normals) n = Vec3f(n.x(), n.z(), -n.y());
+  io_detail::zup_to_yup(scene);
   scene.triangle_object.assign(scene.triangles.size(), 0);
   for (size_t t = 0; t < ply.face_object.size(); ++t) {
     const int index = ply.face_object[t];
@@ -224,9 +223,7 @@ Scene load_mp3d(const fs::path& glb) {
 }
 
 void save_mp3d(const Scene& scene, const fs::path& dir) {
-  if (scene.id.empty() || scene.id.find_first_of("/\\ ") != std::string::npos || scene.id == "." ||
-      scene.id == "..")
-    throw Error("cannot save scene: invalid scene id '" + scene.id + "' (no spaces or slashes)");
+  io_detail::check_scene_id(scene, "/\\ ");
   const fs::path glb = dir / (scene.id + ".glb");
   scene.validate(glb.string());
   // Indices: floors, rooms and objects in their order, categories in order of first use.

@@ -406,6 +406,17 @@ Vec3f to_zup(const Vec3f& p) {
   return Vec3f(p.x(), -p.z(), p.y());
 }
 
+void zup_to_yup(Scene& scene) {
+  for (auto& p : scene.positions) p = Vec3f(p.x(), p.z(), -p.y());
+  for (auto& n : scene.normals) n = Vec3f(n.x(), n.z(), -n.y());
+}
+
+void check_scene_id(const Scene& scene, const char* forbidden) {
+  if (scene.id.empty() || scene.id.find_first_of(forbidden) != std::string::npos ||
+      scene.id == "." || scene.id == "..")
+    throw Error("cannot save scene: invalid scene id '" + scene.id + "'");
+}
+
 std::string encode_zup_ply(const Scene& scene, const std::vector<int32_t>& face_object) {
   if (face_object.size() != scene.triangles.size())
     throw Error("encode_zup_ply: " + std::to_string(face_object.size()) + " face ids for " +

@@ -11,9 +11,7 @@
 namespace beyond {
 
 void save_replica(const Scene& scene, const fs::path& dir) {
-  if (scene.id.empty() || scene.id.find_first_of("/\\") != std::string::npos || scene.id == "." ||
-      scene.id == "..")
-    throw Error("cannot save scene: invalid scene id '" + scene.id + "'");
+  io_detail::check_scene_id(scene);
   const fs::path folder = dir / scene.id / "habitat";
   scene.validate((folder / "mesh_semantic.ply").string());
   for (const SceneObject& o : scene.objects)

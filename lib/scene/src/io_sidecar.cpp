@@ -223,8 +223,7 @@ void apply_sidecar(Scene& scene, const fs::path& sidecar_path,
   // Only the mesh is in the file's frame; the tables (floors, rooms, doors, aabb) use ours.
   if (up == "z") {
     // Z-up file: (x, y, z) -> (x, z, -y), a rotation, so normals follow the same map.
-    for (auto& p : scene.positions) p = Vec3f(p.x(), p.z(), -p.y());
-    for (auto& n : scene.normals) n = Vec3f(n.x(), n.z(), -n.y());
+    io_detail::zup_to_yup(scene);
   }
   scene.triangle_object = std::move(tri_obj);
   scene.objects = std::move(objects);
