@@ -12,6 +12,22 @@ endif()
 option(BEYOND_WERROR "Treat warnings as errors" ON)
 option(BEYOND_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BEYOND_BUILD_BENCH "Build the benchmarks" ON)
+# Unity build: each target's sources compiled in batches of 8 per translation unit, so the heavy
+# headers (Eigen, nlohmann-json, CGAL, libtorch, GoogleTest) are parsed once per batch rather than
+# once per file. A clean build, which CI pays three times over (GCC, ASan, TSan), takes about half
+# the time. Names at namespace scope of a source file (anonymous namespaces included) must
+# therefore be unique within its target. OFF builds file by file (quicker for one edited file).
+option(BEYOND_UNITY "Unity build of every module, test and benchmark target" ON)
+if(BEYOND_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
+# Release builds at -O2, not CMake's -O3: the benchmarks run as fast (bench/, GCC 12 vectorises at
+# -O2 too) and a clean build takes less time, which CI pays three times over (issue 18). The test
+# programs themselves are built at -O1 (tests/CMakeLists.txt): the code they test is the libraries'.
+# (Compile options come after CMAKE_CXX_FLAGS_RELEASE on the command line, so the last -O wins.)
+add_compile_options($<$<CONFIG:Release>:-O2>)
 
 # Byte-identical output on every machine: no fused multiply-add contraction (GCC contracts by
 # default where the target has FMA, which changes float results).

@@ -91,25 +91,30 @@ models: build
 
 # Sanitized and fuzzing builds, with clang (issue 18), each in a tree of its own:
 #  - `make sanitize`: every target under ASan + UBSan (any finding aborts, so it fails its test)
-#    and with libFuzzer's coverage; runs the whole suite except SAN_SKIP, and each fuzz target
-#    once over its corpus. Left out, to keep CI within its time (each still runs in `make test`):
-#    ci_gate (it re-runs the golden tests' pipelines on more episodes), package_consumer (it builds
-#    a consumer outside the tree), the exact-geodesic check against an independent solver on the
-#    demo houses (4.5 minutes under ASan; the same CGAL code runs in the other geodesic and
-#    generation tests), the golden tests of the random and forward-only baselines and of three
-#    frontier variants (1 to 3 minutes each under ASan; the golden tests of oracle, beyond-oracle,
-#    frontier and exchangeable stay, and so do the modules' own tests) and the 20-kill fault
-#    loop (6 minutes under ASan; the resume path stays in ExternalAgent.KilledRunResumesToTheFullSet
-#    and Faults.AFullDiskIsAOneLineErrorAndTheRunResumes).
+#    and with libFuzzer's coverage; runs the suite except SAN_SKIP, and each fuzz target once over
+#    its corpus. Lean, to keep CI within its time (every test left out still runs in `make test`):
+#    every module's own tests run, and of the end-to-end tests that drive the beyond binary
+#    (label cli) the bad-input corpus, the oracle and exchangeable golden results and the external
+#    agent's garbage answers. Left out: ci_gate and package_consumer (whole pipelines on more
+#    episodes; a consumer built outside the tree), the other cli-label suites (CliEpisodes,
+#    CliEval, CliPresets, ExternalAgent, Faults: 10 to 130 s each under ASan, 17 minutes of CPU in
+#    all; the code they drive is the libraries' that the module tests run), the other golden
+#    results, and three slow module tests whose code the others cover: the exact-geodesic check
+#    on the demo houses (4.5 minutes), Detour's links on the welded mesh (100 s) and the
+#    constant-potential selector replaying the nearest-frontier one (90 s).
 #  - `make tsan`: the eval, episode-generation and report suites under TSan.
 #  - `make fuzz FUZZ_SECONDS=N`: each fuzz target (tests/fuzz) for N seconds, FUZZ_JOBS at a time,
 #    from its checked-in corpus; a crash fails it and names the input (tests/fuzz/run.sh).
 #    FUZZ_CLOCK=cpu counts N in CPU seconds of each fuzzer; FUZZ_TIMEOUT is the per-input limit.
 SAN_BUILD    ?= build-san
 TSAN_BUILD   ?= build-tsan
-SAN_SKIP     ?= ci_gate|package_consumer|DemoHouses.ExactGeodesicMatchesAnIndependentFlatFloorSolver|$\
-                GoldenResults.Random|GoldenResults.ForwardOnly|GoldenResults.FrontierWithEveryNoiseModule|GoldenResults.FrontierWithAStarAndTemporalConsistency|$\
-                GoldenResults.BeyondOracleLargestFrontier|Faults.EvalKilledAtTwentyRandomMomentsResumesToTheUninterruptedResults
+SAN_SKIP     ?= ci_gate|package_consumer|$\
+                CliEpisodes\..*|CliEval\..*|CliPresets\..*|Faults\..*|$\
+                ExternalAgent\.(Python|KilledRun|Observations|Hanging|Crashing|UsageErrors).*|$\
+                GoldenResults\.(Random|ForwardOnly|Frontier|BeyondOracle).*|$\
+                DemoHouses.ExactGeodesicMatchesAnIndependentFlatFloorSolver|$\
+                DemoHouses.DetourLinksShareAnEdgeOfTheWeldedMesh|$\
+                PotentialGoalSelector.AConstantPotentialExploresExactlyAsTheNearestFrontier
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS    ?= $(JOBS)
 FUZZ_CLOCK   ?= wall

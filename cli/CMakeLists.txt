@@ -1,6 +1,8 @@
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(beyond ${cli_srcs})
 target_compile_options(beyond PRIVATE ${BEYOND_WARNINGS})
+# File by file: every command's source has its own Options and run() (see BEYOND_UNITY).
+set_target_properties(beyond PROPERTIES UNITY_BUILD OFF)
 target_compile_definitions(beyond PRIVATE BEYOND_VERSION="${PROJECT_VERSION}")
 # The git revision, rewritten at every build (only when it changed, so nothing rebuilds).
 set(revision_header ${CMAKE_CURRENT_BINARY_DIR}/generated/beyond_revision.hpp)

@@ -59,13 +59,14 @@ EpisodeSpec pointnav_spec(int per_set, int per_goal = 8) {
   return s;
 }
 
-const test::SavedScene& fixture() {
+const test::SavedScene& pointnav_fixture() {
   static const test::SavedScene f(two_levels(), "beyond_pointnav");
   return f;
 }
 
-GeneratedSets generate(int threads, int per_set = 40, uint64_t seed = 7, int per_goal = 8) {
-  return generate_episode_sets({fixture().scene_path}, pointnav_spec(per_set, per_goal),
+GeneratedSets generate_pointnav(int threads, int per_set = 40, uint64_t seed = 7,
+                                int per_goal = 8) {
+  return generate_episode_sets({pointnav_fixture().scene_path}, pointnav_spec(per_set, per_goal),
                                test::quiet_generate_options(threads, seed));
 }
 
@@ -84,8 +85,8 @@ std::set<std::string> keys_of(const ordered_json& j) {
 }  // namespace
 
 TEST(GenPointNav, EveryEpisodeInsideItsBinAndOnTheGoalsFloorWhenRemeasured) {
-  const GeneratedSets sets = generate(2);
-  const Scene scene = load_scene(fixture().scene_path);
+  const GeneratedSets sets = generate_pointnav(2);
+  const Scene scene = load_scene(pointnav_fixture().scene_path);
   const AgentSpec agent = agent_preset("habitat-mp3d-2020");
   const NavMesh nav = NavMesh::build(scene, agent.navmesh_settings());
   const TriMesh walk = nav.walkable_mesh();
@@ -135,7 +136,7 @@ TEST(GenPointNav, EveryEpisodeInsideItsBinAndOnTheGoalsFloorWhenRemeasured) {
 }
 
 TEST(GenPointNav, RatioFilterRejectsStraightPairs) {
-  const GeneratedSets sets = generate(2);
+  const GeneratedSets sets = generate_pointnav(2);
   // Without the filter, many pairs in [2, 4] m are nearly straight; with it, none is kept.
   const CellReport& mid = cell(sets.summary, "mid");
   EXPECT_GT(mid.rejected.ratio, 0u);
@@ -149,7 +150,7 @@ TEST(GenPointNav, RatioFilterRejectsStraightPairs) {
 }
 
 TEST(GenPointNav, EpisodesShareGoalPointsAndCountsAreKept) {
-  const GeneratedSets sets = generate(2, 40, 7, 8);
+  const GeneratedSets sets = generate_pointnav(2, 40, 7, 8);
   for (const std::string bin : {"near", "mid", "all"}) {
     const CellReport& c = cell(sets.summary, bin);
     EXPECT_EQ(c.requested, 40) << bin;
@@ -178,12 +179,12 @@ TEST(GenPointNav, EpisodesShareGoalPointsAndCountsAreKept) {
 }
 
 TEST(GenPointNav, SameSeedSameBytesWhateverTheThreadCount) {
-  const fs::path out1 = fixture().dir / "out1", out2 = fixture().dir / "out2",
-                 out3 = fixture().dir / "out3";
+  const fs::path out1 = pointnav_fixture().dir / "out1", out2 = pointnav_fixture().dir / "out2",
+                 out3 = pointnav_fixture().dir / "out3";
   const EpisodeSpec spec = pointnav_spec(40);
-  write_episode_sets(generate(1), spec, out1);
-  write_episode_sets(generate(3), spec, out2);
-  write_episode_sets(generate(2, 40, 8), spec, out3);
+  write_episode_sets(generate_pointnav(1), spec, out1);
+  write_episode_sets(generate_pointnav(3), spec, out2);
+  write_episode_sets(generate_pointnav(2, 40, 8), spec, out3);
   for (const std::string bin : {"near", "mid", "all"}) {
     const std::string f1 = read_file(out1 / bin / "content" / "two_levels.json.gz");
     const std::string f2 = read_file(out2 / bin / "content" / "two_levels.json.gz");
@@ -194,9 +195,9 @@ TEST(GenPointNav, SameSeedSameBytesWhateverTheThreadCount) {
 }
 
 TEST(GenPointNav, FilesLookLikeHabitatsGibsonPointNavSet) {
-  const fs::path out = fixture().dir / "layout";
+  const fs::path out = pointnav_fixture().dir / "layout";
   const EpisodeSpec spec = pointnav_spec(16);
-  const GeneratedSets sets = generate(2, 16);
+  const GeneratedSets sets = generate_pointnav(2, 16);
   write_episode_sets(sets, spec, out);
   // Same layout as the fixture: <set>/<set>.json.gz with "episodes": [] + content/<scene>.json.gz.
   const fs::path fixture_dir =
@@ -234,8 +235,9 @@ TEST(GenPointNav, DetourMethodAgreesWithTheExactField) {
   o.threads = 2;
   o.progress = false;
   o.method = DistanceMethod::kDetourPerQuery;
-  const GeneratedSets sets = generate_episode_sets({fixture().scene_path}, pointnav_spec(16), o);
-  const Scene scene = load_scene(fixture().scene_path);
+  const GeneratedSets sets =
+      generate_episode_sets({pointnav_fixture().scene_path}, pointnav_spec(16), o);
+  const Scene scene = load_scene(pointnav_fixture().scene_path);
   const TriMesh walk =
       NavMesh::build(scene, agent_preset("habitat-mp3d-2020").navmesh_settings()).walkable_mesh();
   size_t n = 0;
@@ -282,18 +284,18 @@ TEST(GenPointNavSpec, ClassesOptionalCountsValidated) {
 }
 
 TEST(GenPointNavCli, GenerateThenInfo) {
-  const fs::path out = fixture().dir / "cli";
-  const fs::path err = fixture().dir / "cli.err";
+  const fs::path out = pointnav_fixture().dir / "cli";
+  const fs::path err = pointnav_fixture().dir / "cli.err";
   const std::string gen =
       std::string("'") + BEYOND_BIN + "' gen-episodes --task pointnav --scenes '" +
-      fixture().scene_path.string() + "' --spec '" + BEYOND_SOURCE_DIR +
+      pointnav_fixture().scene_path.string() + "' --spec '" + BEYOND_SOURCE_DIR +
       "/episodes/specs/demo.json' --per-set 12 --starts-per-goal 4 --out '" + out.string() +
       "' --cache '' --threads 2 >/dev/null 2>'" + err.string() + "'";
   ASSERT_EQ(std::system(gen.c_str()), 0) << read_file(err);
   const EpisodeDataset d = read_dataset(out / "set0");
   EXPECT_EQ(d.task, EpisodeDataset::Task::PointNav);
   EXPECT_EQ(d.episodes.size(), 12u);
-  const fs::path info_out = fixture().dir / "info.json";
+  const fs::path info_out = pointnav_fixture().dir / "info.json";
   const std::string info = std::string("'") + BEYOND_BIN + "' info '" + (out / "set0").string() +
                            "' --json >'" + info_out.string() + "' 2>'" + err.string() + "'";
   ASSERT_EQ(std::system(info.c_str()), 0) << read_file(err);
@@ -306,8 +308,8 @@ TEST(GenPointNavCli, GenerateThenInfo) {
   EXPECT_GE(j["pointnav"]["geodesic_over_euclidean"]["min"].get<double>(), 1.0 - 1e-4);
   // --per-set is for PointNav only.
   const std::string bad = std::string("'") + BEYOND_BIN + "' gen-episodes --scenes '" +
-                          fixture().scene_path.string() + "' --spec '" + BEYOND_SOURCE_DIR +
-                          "/episodes/specs/demo.json' --per-set 3 --out '" + out.string() +
-                          "x' >/dev/null 2>&1";
+                          pointnav_fixture().scene_path.string() + "' --spec '" +
+                          BEYOND_SOURCE_DIR + "/episodes/specs/demo.json' --per-set 3 --out '" +
+                          out.string() + "x' >/dev/null 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);
 }

@@ -62,7 +62,7 @@ const House& small_house() {
   return h;
 }
 
-EvalOptions options(const std::string& pipeline, const std::string& out) {
+EvalOptions e2e_options(const std::string& pipeline, const std::string& out) {
   const House& h = small_house();
   EvalOptions o;
   o.episodes = h.episodes;
@@ -142,7 +142,7 @@ class OracleProbe : public Agent {
 }  // namespace
 
 TEST(PipelinesEndToEnd, FrontierSucceedsOnSet0WithoutPrivilegedData) {
-  EvalOptions o = options("frontier", "run-frontier");
+  EvalOptions o = e2e_options("frontier", "run-frontier");
   std::atomic<int> seen{0};
   o.agent_factory = [&](const PipelinePreset& p) -> std::unique_ptr<Agent> {
     return std::make_unique<FrontierProbe>(make_modular_agent(p), seen);
@@ -155,7 +155,7 @@ TEST(PipelinesEndToEnd, FrontierSucceedsOnSet0WithoutPrivilegedData) {
 }
 
 TEST(PipelinesEndToEnd, BeyondOracleSucceedsThroughTheNavigationOracleOnly) {
-  EvalOptions o = options("beyond-oracle", "run-beyond-oracle");
+  EvalOptions o = e2e_options("beyond-oracle", "run-beyond-oracle");
   std::atomic<int> calls{0};
   o.agent_factory = [&](const PipelinePreset& p) -> std::unique_ptr<Agent> {
     return std::make_unique<OracleProbe>(make_modular_agent(p), calls);
@@ -167,7 +167,7 @@ TEST(PipelinesEndToEnd, BeyondOracleSucceedsThroughTheNavigationOracleOnly) {
 }
 
 TEST(PipelinesEndToEnd, BadPresetFailsBeforeAnyEpisode) {
-  EvalOptions o = options("frontier", "run-bad");
+  EvalOptions o = e2e_options("frontier", "run-bad");
   o.pipeline.params = {{"map", "none"}};
   try {
     run_eval(o);

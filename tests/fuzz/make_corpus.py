@@ -115,6 +115,55 @@ def plys():
     put("ply", "seed-ascii-object-id.ply", ascii_ply)
 
 
+def hm3d():
+    # The layout habitat-sim reads for HM3D: a header, then id,RRGGBB,"category",region.
+    head = "HM3D Semantic Annotations\n"
+    rows = [(1, "9A5EA3", "wall", 0), (2, "F2C9D4", "chair", 0), (3, "1B7F3A", "bed", 1),
+            (4, "00A0FF", "toilet", 2), (5, "777777", "kitchen cabinet, lower", 3),
+            (6, "ABCDEF", "tv", -1)]
+    put("hm3d_semantic_txt", "seed-objects.txt",
+        head + "".join(f'{i},{c},"{n}",{r}\n' for i, c, n, r in rows))
+    put("hm3d_semantic_txt", "seed-crlf-blanks.txt",
+        head.replace("\n", "\r\n") + '7,000007,"bed",-1 \r\n\r\n3,00000a,"chair",1\t\r\n')
+    put("hm3d_semantic_txt", "seed-bad-duplicate-colour.txt",
+        head + '1,0000FF,"chair",0\n2,0000ff,"bed",0\n')
+    put("hm3d_semantic_txt", "seed-bad-no-header.txt", '1,0000FF,"chair",0\n')
+
+
+def mp3d():
+    # A house file (ASCII 1.1) with every record kind habitat-sim knows: H L R P S V C O E; the
+    # fuzz target's semantic mesh names objects 0, 1 and 2.
+    z = " 0 0 0 0 0"
+    lines = ["ASCII 1.1",
+             "H scan beyond 0 0 0 0 4 4 3 3 1 2 0 0 0 0 0 -1 -1 0 5 5 6" + z,
+             "L 0 2 - 2 2 0.1 -1 -1 0 5 5 3" + z,
+             "L 1 1 - 2 2 3.1 -1 -1 3 5 5 6" + z,
+             "R 0 0 0 0 b 1 1 0.1 0 0 0 2 2 2.7 2.6" + z,
+             "R 1 0 0 0 a 3 1 0.1 2 0 0 4 2 2.7 2.6" + z,
+             "R 2 1 0 0 l 2 2 3.1 0 0 3 4 4 5.7 2.6" + z,
+             "P 0 0 1 door 2 0.5 0 2 1.5 2" + z[:-2],
+             "S 0 0 0 floor 1 1 0.1 0 0 1 0 0 0 2 2 0.1" + z,
+             "V 0 0 floor 1 1 0.1 0 0 1 0 0 0",
+             "C 0 3 chair 3 chair" + z,
+             "C 1 4 bed 11 bed" + z,
+             "C 2 7 toilet 18 toilet" + z,
+             "O 0 0 0 1 1 0.5 1 0 0 0 1 0 0.3 0.3 0.5" + z + " 0 0 0",
+             "O 1 0 1 1.5 1.5 0.4 1 0 0 0 1 0 1 0.8 0.4" + z + " 0 0 0",
+             "O 2 1 2 3 1 0.4 1 0 0 0 1 0 0.2 0.3 0.4" + z + " 0 0 0",
+             "O 3 2 -1 2 2 3.5 1 0 0 0 1 0 0.2 0.2 0.2" + z + " 0 0 0",
+             "E 0 0 1 0.2 1 1 0.5 0.7 0.7 0 1.3 1.3 1" + z,
+             "E 1 1 2 0.8 1.5 1.5 0.4 0.5 0.7 0 2 2 0.8" + z]
+    put("mp3d_house", "seed-house.house", "\n".join(lines) + "\n")
+    put("mp3d_house", "seed-crlf-hashed-names.house",
+        "\r\n".join(lines[:5] + ["C 0 5 kitchen#cabinet 7 cabinet" + z, "C 1 3 chair 3 chair" + z,
+                                  "O 0 0 0 1 1 0.5 1 0 0 0 1 0 0.3 0.3 0.5" + z + " 0 0 0",
+                                  "O 1 0 1 1 1 0.5 1 0 0 0 1 0 0.3 0.3 0.5" + z + " 0 0 0",
+                                  "O 2 -1 1 1 1 0.5 1 0 0 0 1 0 0.3 0.3 0.5" + z + " 0 0 0"]) +
+        "\r\n")
+    put("mp3d_house", "seed-bad-out-of-order.house", "ASCII 1.1\nC 1 3 chair 3 chair" + z + "\n")
+    put("mp3d_house", "seed-bad-short.house", "ASCII 1.1\nO 0 5 0 1 2 3\n")
+
+
 def glb():
     rng = random.Random(1)
     for i in range(8):
@@ -181,6 +230,8 @@ def main():
     habitat()
     sidecars()
     plys()
+    hm3d()
+    mp3d()
     glb()
     json_files("preset", ["lib/agents/presets/*.json", "lib/learn/presets/*.json",
                           "tests/fixtures/golden/*-*.json", "tests/bad_inputs/files/preset_*.json"])

@@ -35,10 +35,10 @@ namespace {
 
 using Tri = FlatFloorOracle::Tri;
 
-Vec3f at(double x, double z, double y = 0.0) {
+Vec3f oracle_at(double x, double z, double y = 0.0) {
   return Vec3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
 }
-Vec2d xz(const Vec3f& p) {
+Vec2d oracle_xz(const Vec3f& p) {
   return Vec2d(p.x(), p.z());
 }
 Tri tri(double ax, double az, double bx, double bz, double cx, double cz) {
@@ -118,31 +118,34 @@ TEST(GeodesicRegression, TwoSourcesInOneFaceBothKeepTheirCones) {
   // the "one angle, one split" rule took the region across the long edge from the nearer source
   // B and gave it to A: 0.461 m instead of 0.1 m at q.
   TriMesh m;
-  m.positions = {at(0, 0), at(1, 0), at(0, 0.15), at(-0.15, -0.25)};
+  m.positions = {oracle_at(0, 0), oracle_at(1, 0), oracle_at(0, 0.15), oracle_at(-0.15, -0.25)};
   m.triangles = {Vec3i(2, 1, 0), Vec3i(0, 1, 3)};
-  const Vec3f a = at(0.05, 0.05), b = at(0.5, 0.05), q = at(0.5, -0.05);
+  const Vec3f a = oracle_at(0.05, 0.05), b = oracle_at(0.5, 0.05), q = oracle_at(0.5, -0.05);
   const GeodesicField field(m, {a, b});
   const GeodesicResult r = field.distance(q);
   ASSERT_TRUE(r.ok());
   EXPECT_NEAR(r.distance, 0.1, 1e-6);  // float positions
   EXPECT_EQ(r.nearest_source, 1);
   const FlatFloorOracle o({tri(0, 0.15, 1, 0, 0, 0), tri(0, 0, 1, 0, -0.15, -0.25)});
-  EXPECT_NEAR(r.distance, o.path(o.goal_field({xz(a), xz(b)}), xz(q)).length, 1e-6);
+  EXPECT_NEAR(r.distance, o.path(o.goal_field({oracle_xz(a), oracle_xz(b)}), oracle_xz(q)).length,
+              1e-6);
 }
 
 TEST(GeodesicRegression, ManySourcesInFewLargeFacesGiveTheNearestEuclidean) {
   // A convex room of 4 large triangles (like Recast's) and 300 sources: in a convex room the
   // geodesic is the euclidean distance to the nearest source.
   TriMesh m;
-  m.positions = {at(0, 0), at(6, 0), at(6, 4), at(0, 4), at(3, 2.2)};
+  m.positions = {oracle_at(0, 0), oracle_at(6, 0), oracle_at(6, 4), oracle_at(0, 4),
+                 oracle_at(3, 2.2)};
   m.triangles = {Vec3i(0, 4, 1), Vec3i(1, 4, 2), Vec3i(2, 4, 3), Vec3i(3, 4, 0)};
   Rng rng(19);
   std::vector<Vec3f> sources;
-  for (int i = 0; i < 300; ++i) sources.push_back(at(rng.uniform(0.0, 6.0), rng.uniform(0.0, 4.0)));
+  for (int i = 0; i < 300; ++i)
+    sources.push_back(oracle_at(rng.uniform(0.0, 6.0), rng.uniform(0.0, 4.0)));
   const GeodesicField field(m, sources);
   double worst = 0;
   for (int i = 0; i < 2000; ++i) {
-    const Vec3f p = at(rng.uniform(0.0, 6.0), rng.uniform(0.0, 4.0));
+    const Vec3f p = oracle_at(rng.uniform(0.0, 6.0), rng.uniform(0.0, 4.0));
     double truth = FlatFloorOracle::kInf;
     for (const Vec3f& s : sources) truth = std::min(truth, static_cast<double>((s - p).norm()));
     const GeodesicResult r = field.distance(p);
@@ -157,19 +160,20 @@ TEST(GeodesicRegression, SourcesOnVerticesEdgesAndTwiceAreInsertedOnce) {
   // edge, twice at one point, and a micrometre off a corner and off the diagonal (moved onto
   // them). The field stays the nearest euclidean distance.
   TriMesh m;
-  m.positions = {at(0, 0), at(1, 0), at(1, 1), at(0, 1)};
+  m.positions = {oracle_at(0, 0), oracle_at(1, 0), oracle_at(1, 1), oracle_at(0, 1)};
   m.triangles = {Vec3i(0, 3, 2), Vec3i(0, 2, 1)};
-  const std::vector<Vec3f> sources = {at(1, 1),     at(0.3, 0.3), at(0.6, 0),        at(0.2, 0.7),
-                                      at(0.2, 0.7), at(1e-6, 0),  at(0.5, 0.500001), at(0.1, 0.6)};
+  const std::vector<Vec3f> sources = {
+      oracle_at(1, 1),     oracle_at(0.3, 0.3), oracle_at(0.6, 0),        oracle_at(0.2, 0.7),
+      oracle_at(0.2, 0.7), oracle_at(1e-6, 0),  oracle_at(0.5, 0.500001), oracle_at(0.1, 0.6)};
   const GeodesicField field(m, sources);
   ASSERT_EQ(field.sources_located(), sources.size());
   EXPECT_NEAR(field.source_point(5)->x(), 0.0, 1e-12);  // moved onto the corner
   EXPECT_NEAR(field.source_point(6)->z(), field.source_point(6)->x(), 1e-12);  // on the diagonal
-  EXPECT_EQ(field.distance(at(0.2, 0.7)).nearest_source, 3);  // the first of the two
+  EXPECT_EQ(field.distance(oracle_at(0.2, 0.7)).nearest_source, 3);  // the first of the two
   Rng rng(7);
   double worst = 0;
   for (int i = 0; i < 2000; ++i) {
-    const Vec3f p = at(rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0));
+    const Vec3f p = oracle_at(rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0));
     double truth = FlatFloorOracle::kInf;
     for (const Vec3f& s : sources) truth = std::min(truth, static_cast<double>((s - p).norm()));
     const GeodesicResult r = field.distance(p);
@@ -328,7 +332,7 @@ struct House {
       bool level = true;
       for (int k = 0; k < 3; ++k) {
         const Vec3f& p = walk.positions[walk.triangles[t][k]];
-        tr[static_cast<std::size_t>(k)] = xz(p);
+        tr[static_cast<std::size_t>(k)] = oracle_xz(p);
         if (std::abs(p.y() - floor_y) > 1e-3) level = false;
       }
       all_tris.push_back(tr);
@@ -374,12 +378,12 @@ GoalSet goal_set(const House& h, const GeodesicField& field) {
 /// flat part and that first path lifted onto the surface (both walkable).
 Bounds bounds(const House& h, const GoalSet& g, const Vec3f& p) {
   Bounds b;
-  const FlatFloorOracle::Path up = h.flat->path(g.hi, xz(p));
+  const FlatFloorOracle::Path up = h.flat->path(g.hi, oracle_xz(p));
   b.hi = up.length;
   b.goal = up.goal;
   b.lo = b.hi;
   if (h.all) {
-    const FlatFloorOracle::Path down = h.all->path(g.lo, xz(p));
+    const FlatFloorOracle::Path down = h.all->path(g.lo, oracle_xz(p));
     b.lo = down.length;
     if (down.length < FlatFloorOracle::kInf) {
       const double lifted = h.lifted_length(down.points);
@@ -446,11 +450,11 @@ void check(const House& h, const GoalSet& g, const Vec3f& p, const GeodesicResul
   ASSERT_LT(b.hi, FlatFloorOracle::kInf) << where << ": no walkable path found independently";
   auto walkable = [&] {
     std::string s = "; path on the flat floor:";
-    for (const Vec2d& q : h.flat->path(g.hi, xz(p)).points)
+    for (const Vec2d& q : h.flat->path(g.hi, oracle_xz(p)).points)
       s += " (" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ")";
     if (h.all) {
       s += "; on the projected floor:";
-      for (const Vec2d& q : h.all->path(g.lo, xz(p)).points)
+      for (const Vec2d& q : h.all->path(g.lo, oracle_xz(p)).points)
         s += " (" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ")";
     }
     return s;

@@ -349,7 +349,7 @@ TEST(Sensors, ProximityIsTheDistanceToTheNearestWall) {
 
 // --- paths, reuse, threads ----------------------------------------------------------------------
 
-Scene cluttered() {
+Scene cluttered_room() {
   Scene s;
   s.id = "cluttered";
   add_floor(s, 0.f, 6.f);
@@ -387,7 +387,7 @@ bool same_frame(const Frame& a, const Frame& b) {
 }
 
 TEST(Sensors, PacketPathEqualsSingleRayRendering) {
-  const Scene s = cluttered();
+  const Scene s = cluttered_room();
   const RayScene rays(s);
   const SceneAppearance look(s);
   SensorSpec spec = spec_of(70, 53, 79.0);
@@ -411,7 +411,7 @@ TEST(Sensors, PacketPathEqualsSingleRayRendering) {
 TEST(Sensors, DepthIsRaySceneHitParameter) {
   // With no clipping in the way, depth is the t RayScene::intersect reports for the pixel's ray
   // (the direction has z = -1 in camera space, so t is the z-depth), for every pixel that hits.
-  const Scene s = cluttered();
+  const Scene s = cluttered_room();
   const RayScene rays(s);
   const SceneAppearance look(s);
   SensorSpec spec = spec_of(40, 30, 79.0);
@@ -449,7 +449,7 @@ TEST(Sensors, DepthIsRaySceneHitParameter) {
 }
 
 TEST(Sensors, RenderingTwiceReusesTheFrameBuffers) {
-  const Scene s = cluttered();
+  const Scene s = cluttered_room();
   const RayScene rays(s);
   const SceneAppearance look(s);
   const Camera camera(spec_of(64, 48));
@@ -481,7 +481,7 @@ TEST(Sensors, RenderingTwiceReusesTheFrameBuffers) {
 }
 
 TEST(Sensors, ThreadsShareTheSceneAndGiveTheSameFrames) {
-  const Scene s = cluttered();
+  const Scene s = cluttered_room();
   const RayScene rays(s);
   const SceneAppearance look(s);
   const Camera camera(spec_of(48, 40));
@@ -502,7 +502,7 @@ TEST(Sensors, ThreadsShareTheSceneAndGiveTheSameFrames) {
 }
 
 TEST(Sensors, MismatchedSceneIsAUsageError) {
-  const Scene a = cluttered(), b = semantic_scene();
+  const Scene a = cluttered_room(), b = semantic_scene();
   const RayScene rays(a);
   const SceneAppearance look(b);
   Frame f;

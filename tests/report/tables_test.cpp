@@ -16,7 +16,7 @@ namespace {
 
 const fs::path kGolden = fs::path(BEYOND_FIXTURES) / "report";
 
-const Aggregate& golden_aggregate() {
+const Aggregate& tables_golden_aggregate() {
   static const Aggregate a = [] {
     const fs::path root = scratch("tables");
     write_golden_runs(root);
@@ -38,7 +38,7 @@ void expect_golden(const std::string& name, const std::string& text) {
 }  // namespace
 
 TEST(ReportTables, SceneSummaryAllFormats) {
-  const TableDoc d = scene_summary_tables(golden_aggregate());
+  const TableDoc d = scene_summary_tables(tables_golden_aggregate());
   expect_golden("scene_summary.md", to_markdown(d));
   expect_golden("scene_summary.csv", to_csv(d));
   expect_golden("scene_summary.json", to_json(d).dump(2) + "\n");
@@ -46,7 +46,7 @@ TEST(ReportTables, SceneSummaryAllFormats) {
 }
 
 TEST(ReportTables, PipelineComparisonBestInBold) {
-  const TableDoc d = pipeline_comparison_tables(golden_aggregate());
+  const TableDoc d = pipeline_comparison_tables(tables_golden_aggregate());
   expect_golden("pipeline_comparison.md", to_markdown(d));
   expect_golden("pipeline_comparison.tex", to_latex(d));
   expect_golden("pipeline_comparison.csv", to_csv(d));
@@ -62,7 +62,7 @@ TEST(ReportTables, PipelineComparisonBestInBold) {
 }
 
 TEST(ReportTables, ClassAndDecayTables) {
-  const Aggregate& a = golden_aggregate();
+  const Aggregate& a = tables_golden_aggregate();
   expect_golden("class_summary.csv", to_csv(class_tables(a)));
   expect_golden("class_summary.md", to_markdown(class_tables(a)));
   const TableDoc decay = decay_tables(a);
@@ -73,7 +73,7 @@ TEST(ReportTables, ClassAndDecayTables) {
 }
 
 TEST(ReportTables, MetricsTableShowsSuccessfulBesideAll) {
-  const TableDoc d = metric_tables(golden_aggregate());
+  const TableDoc d = metric_tables(tables_golden_aggregate());
   ASSERT_FALSE(d.tables.empty());
   const Table& t = d.tables.front();  // oracle, set0
   EXPECT_EQ(t.context.front().second, "oracle");

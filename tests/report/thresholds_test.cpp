@@ -18,7 +18,7 @@ using namespace beyond::test;
 
 namespace {
 
-const Aggregate& golden_aggregate() {
+const Aggregate& thresholds_golden_aggregate() {
   static const Aggregate a = [] {
     const fs::path root = scratch("thr");
     write_golden_runs(root);
@@ -29,7 +29,7 @@ const Aggregate& golden_aggregate() {
 
 ThresholdReport check(const std::string& text, std::vector<Threshold>& keep) {
   keep = thresholds_from_json(json::parse(text), "t.json");
-  return check_thresholds(golden_aggregate(), keep);
+  return check_thresholds(thresholds_golden_aggregate(), keep);
 }
 
 struct CliResult {

@@ -24,7 +24,7 @@ namespace {
 const char* const kGoals[] = {"chair",        "potted plant", "couch", "bed",
                               "dining table", "toilet",       "tv",    "refrigerator"};
 
-fs::path temp_dir(const std::string& name) {
+fs::path procgen_dir(const std::string& name) {
   fs::path d = fs::temp_directory_path() /
                ("beyond_test_procgen_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
@@ -370,7 +370,7 @@ TEST(Procgen, SameSeedGivesTheSameSceneAndTheSameBytes) {
   const Scene a = generate_house("house_00", demo_seed(0));
   const Scene b = generate_house("house_00", demo_seed(0));
   expect_same_scene(a, b);
-  const fs::path d1 = temp_dir("same1"), d2 = temp_dir("same2");
+  const fs::path d1 = procgen_dir("same1"), d2 = procgen_dir("same2");
   save_scene(a, d1);
   save_scene(b, d2);
   for (const char* f : {"house_00.glb", "house_00.semantic.json"}) {
@@ -551,7 +551,7 @@ int run_cli(const std::string& args) {
 }  // namespace
 
 TEST(GenScenesCli, WritesHousesAndManifest) {
-  const fs::path d = temp_dir("cli");
+  const fs::path d = procgen_dir("cli");
   ASSERT_EQ(run_cli("gen-scenes --out " + d.string() + " --count 2 --seed 3 --train 1"), 0);
   const json m = read_json(d / "manifest.json");
   EXPECT_EQ(m["format"], "beyond-dataset/1");
@@ -589,7 +589,7 @@ TEST(GenScenesCli, WritesHousesAndManifest) {
 }
 
 TEST(GenScenesCli, BadArgumentsExitNonZeroAndWriteNothing) {
-  const fs::path d = temp_dir("cli_bad");
+  const fs::path d = procgen_dir("cli_bad");
   EXPECT_EQ(run_cli("gen-scenes --out " + d.string() + " --count 0"), kExitBadInput);
   EXPECT_EQ(run_cli("gen-scenes --out " + d.string() + " --count 2 --train 3"), kExitBadInput);
   EXPECT_EQ(run_cli("gen-scenes --out " + d.string() + " --count 2 --train -1"), kExitBadInput);

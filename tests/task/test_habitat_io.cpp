@@ -17,10 +17,10 @@ using namespace beyond;
 
 namespace {
 
-const fs::path kHabitat = fs::path(BEYOND_FIXTURES) / "habitat";
-const fs::path kMp3dDir = kHabitat / "objectnav_mp3d_2020_val_mini";
+const fs::path kHabitatFixtures = fs::path(BEYOND_FIXTURES) / "habitat";
+const fs::path kMp3dDir = kHabitatFixtures / "objectnav_mp3d_2020_val_mini";
 const fs::path kMp3d = kMp3dDir / "val_mini.json.gz";
-const fs::path kGibsonDir = kHabitat / "pointnav_gibson_v2_val_mini";
+const fs::path kGibsonDir = kHabitatFixtures / "pointnav_gibson_v2_val_mini";
 const fs::path kGibson = kGibsonDir / "val_mini.json.gz";
 const std::string kScene = "mp3d/x8F5xyUWy9e/x8F5xyUWy9e.glb";
 

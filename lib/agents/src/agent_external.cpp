@@ -633,7 +633,7 @@ int ExternalAgent::pid() const {
 
 namespace {
 
-[[maybe_unused]] const bool kRegistered = register_module<Agent, ExternalAgent>(
+[[maybe_unused]] const bool kRegisteredAgentExternal = register_module<Agent, ExternalAgent>(
     "external",
     "an agent process of one's own, in any language, over its stdin/stdout "
     "(docs/agent-protocol.md)",

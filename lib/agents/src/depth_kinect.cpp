@@ -41,7 +41,7 @@ void KinectDepth::apply(Frame& f) {
 }
 
 namespace {
-[[maybe_unused]] const bool kRegistered = register_module<DepthPerception, KinectDepth>(
+[[maybe_unused]] const bool kRegisteredDepthKinect = register_module<DepthPerception, KinectDepth>(
     "kinect", "Kinect-like depth noise (sigma ~ d^2) and dropout", depth_noise_table());
 }  // namespace
 

@@ -215,11 +215,12 @@ GoalChoice NearestTargetSelector::select(StepContext& ctx) {
 }
 
 namespace {
-[[maybe_unused]] const bool kRegistered = register_module<GoalSelector, NearestTargetSelector>(
-    "nearest-target",
-    "the seen target's approach cell nearest by fast marching, else the nearest (or largest) "
-    "frontier; the classical stand-in for the thesis' goal network",
-    nearest_target_table());
+[[maybe_unused]] const bool kRegisteredGoalNearestTarget =
+    register_module<GoalSelector, NearestTargetSelector>(
+        "nearest-target",
+        "the seen target's approach cell nearest by fast marching, else the nearest (or largest) "
+        "frontier; the classical stand-in for the thesis' goal network",
+        nearest_target_table());
 }  // namespace
 
 }  // namespace beyond

@@ -59,7 +59,7 @@ class PointGoalSelector : public GoalSelector {
   double stop_distance_ = 0.15;
 };
 
-[[maybe_unused]] const bool kRegistered = register_module<GoalSelector, PointGoalSelector>(
+[[maybe_unused]] const bool kRegisteredGoalPoint = register_module<GoalSelector, PointGoalSelector>(
     "point-goal", "the observation's PointNav goal (GPS+Compass frame)", point_goal_table());
 
 }  // namespace

@@ -52,9 +52,10 @@ EpisodicPose OdometryLocaliser::update(const EpisodicPose& truth) {
 }
 
 namespace {
-[[maybe_unused]] const bool kRegistered = register_module<Localiser, OdometryLocaliser>(
-    "odometry", "noisy odometry integrated from the start (drifts like a random walk)",
-    odometry_noise_table());
+[[maybe_unused]] const bool kRegisteredLocalisationOdometry =
+    register_module<Localiser, OdometryLocaliser>(
+        "odometry", "noisy odometry integrated from the start (drifts like a random walk)",
+        odometry_noise_table());
 }  // namespace
 
 }  // namespace beyond

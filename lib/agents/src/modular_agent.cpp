@@ -257,7 +257,7 @@ bool register_modular() {
       std::move(info));
 }
 
-[[maybe_unused]] const bool kRegistered = register_modular();
+[[maybe_unused]] const bool kRegisteredModularAgent = register_modular();
 
 }  // namespace
 

@@ -122,10 +122,11 @@ class OracleFollower : public Navigator {
   const EpisodeInfo* info_ = nullptr;
 };
 
-[[maybe_unused]] const bool kRegistered = register_module<Navigator, OracleFollower>(
-    "oracle-follower",
-    "privileged (navigation only): the greedy follower to the point goal on the true navmesh",
-    follower_table());
+[[maybe_unused]] const bool kRegisteredNavOracleFollower =
+    register_module<Navigator, OracleFollower>(
+        "oracle-follower",
+        "privileged (navigation only): the greedy follower to the point goal on the true navmesh",
+        follower_table());
 
 }  // namespace
 

@@ -70,7 +70,7 @@ class MapPlanner : public Navigator {
   Grid<float> to_goal_;
 };
 
-[[maybe_unused]] const bool kRegistered = register_module<Navigator, MapPlanner>(
+[[maybe_unused]] const bool kRegisteredNavPlanner = register_module<Navigator, MapPlanner>(
     "planner",
     "fast marching (or A*) on the agent's own inflated occupancy map (unknown = free), a "
     "waypoint up to 1 m ahead in line of sight, the local step chooser",

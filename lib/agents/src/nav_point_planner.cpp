@@ -17,6 +17,7 @@
 //    waypoint in line of sight up to waypoint_distance along the path, forward when aligned.
 #include <beyond/agents/registry.hpp>
 #include <beyond/agents/roles.hpp>
+#include <beyond/core/constants.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -24,8 +25,6 @@
 namespace beyond {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct PointPlannerConfig {
   double inflation = 0.18;
@@ -197,7 +196,7 @@ std::optional<Action> PointPlanner::plan_step(StepContext& ctx, const Vec2d& goa
   return step_toward(ctx.pose, xz.x(), xz.y(), info_->actions.turn_angle);
 }
 
-[[maybe_unused]] const bool kRegistered = register_module<Navigator, PointPlanner>(
+[[maybe_unused]] const bool kRegisteredNavPointPlanner = register_module<Navigator, PointPlanner>(
     "point-planner",
     "the thesis' EXchangeable: A* to the point goal on the agent's own map, a local approach "
     "search, recovery when stuck",

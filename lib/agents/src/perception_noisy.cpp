@@ -82,9 +82,10 @@ void NoisySemantics::apply(Frame& f) {
 }
 
 namespace {
-[[maybe_unused]] const bool kRegistered = register_module<SemanticPerception, NoisySemantics>(
-    "noisy", "ground-truth semantics with missed, confused and phantom detections",
-    semantic_noise_table());
+[[maybe_unused]] const bool kRegisteredPerceptionNoisy =
+    register_module<SemanticPerception, NoisySemantics>(
+        "noisy", "ground-truth semantics with missed, confused and phantom detections",
+        semantic_noise_table());
 }  // namespace
 
 }  // namespace beyond

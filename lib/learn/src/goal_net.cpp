@@ -1,6 +1,7 @@
 // The goal network (goal_net.hpp) in libtorch: the module, its configs, save/load, prediction.
 #include "goal_net_module.hpp"
 
+#include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/mapping/semantic_map.hpp>
 
@@ -11,9 +12,7 @@
 
 namespace beyond {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
+namespace {}  // namespace
 
 namespace {
 

@@ -2,6 +2,7 @@
 // parts of goal_net.hpp that need no torch.
 #include "binary_io.hpp"
 
+#include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/learn/goal_net.hpp>
 #include <beyond/mapping/semantic_map.hpp>
@@ -171,9 +172,7 @@ void SparseMap::to_dense(float* out) const {
   for (size_t i = 0; i < index.size(); ++i) out[index[i]] = value[i] / 255.f;
 }
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
+namespace {}  // namespace
 
 double transformed_yaw(double yaw, int t) {
   if (t & 1) yaw = kPi / 2 - yaw;

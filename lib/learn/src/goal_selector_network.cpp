@@ -149,7 +149,8 @@ class NetworkSelector : public GoalSelector {
   std::optional<Cell> last_;
 };
 
-[[maybe_unused]] const bool kRegistered = register_module<GoalSelector, NetworkSelector>(
+[[maybe_unused]] const bool kRegisteredGoalSelectorNetwork = register_module<GoalSelector,
+                                                                             NetworkSelector>(
     "network",
     "BEyond's learned goal prediction: the goal network (lib/learn) on the agent's semantic map",
     network_table());

@@ -143,12 +143,13 @@ class PotentialSelector : public NearestTargetSelector {
   std::vector<float> all_, potential_;
 };
 
-[[maybe_unused]] const bool kRegistered = register_module<GoalSelector, PotentialSelector>(
-    "potential",
-    "PONI-style learned exploration (lib/learn): the seen target's approach cell as "
-    "nearest-target, else the frontier cell of least estimated path length through it, "
-    "d_agent + cutoff * (1 - potential), from the potential head on the agent's map",
-    potential_selector_table());
+[[maybe_unused]] const bool kRegisteredGoalSelectorPotential =
+    register_module<GoalSelector, PotentialSelector>(
+        "potential",
+        "PONI-style learned exploration (lib/learn): the seen target's approach cell as "
+        "nearest-target, else the frontier cell of least estimated path length through it, "
+        "d_agent + cutoff * (1 - potential), from the potential head on the agent's map",
+        potential_selector_table());
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 
 #include <beyond/agents/modules.hpp>
 #include <beyond/agents/registry.hpp>
+#include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/eval/runner.hpp>
@@ -15,9 +16,7 @@
 
 namespace beyond {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
+namespace {}  // namespace
 
 namespace {
 

@@ -193,12 +193,12 @@ PotentialSample transformed(const PotentialSample& s, int t, int output_size) {
 
 namespace {
 
-constexpr char kMagic[4] = {'B', 'P', 'S', '1'};
+constexpr char kPotentialMagic[4] = {'B', 'P', 'S', '1'};
 
 }  // namespace
 
 void write_potential_samples(const fs::path& path, const std::vector<PotentialSample>& samples) {
-  std::string b(kMagic, 4);
+  std::string b(kPotentialMagic, 4);
   put<uint64_t>(b, samples.size());
   for (const PotentialSample& s : samples) {
     put<uint64_t>(b, s.episode);
@@ -216,7 +216,7 @@ void write_potential_samples(const fs::path& path, const std::vector<PotentialSa
 
 std::vector<PotentialSample> read_potential_samples(const fs::path& path) {
   const std::string bytes = read_file(path);
-  if (bytes.size() < 12 || bytes.compare(0, 4, kMagic, 4) != 0)
+  if (bytes.size() < 12 || bytes.compare(0, 4, kPotentialMagic, 4) != 0)
     throw InputError(path.string(), "", "not a potential-net sample file (expected \"BPS1\")");
   SampleReader r{bytes, 4, path};
   const uint64_t n = r.get<uint64_t>();

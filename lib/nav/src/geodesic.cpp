@@ -23,7 +23,8 @@
 #include <utility>
 
 namespace beyond {
-namespace {
+// Named, not anonymous: GeodesicField::Impl holds these types (a unity build would warn).
+namespace geodesic_detail {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = K::Point_3;
@@ -34,7 +35,7 @@ using FaceIndex = SurfaceMesh::Face_index;
 using VertexIndex = SurfaceMesh::Vertex_index;
 using Polygon = std::vector<std::size_t>;
 
-constexpr double kMinArea = 1e-12;  // m²: triangles with less 3-D area are dropped
+constexpr double kMinTriangleArea = 1e-12;  // m²: triangles with less 3-D area are dropped
 
 /// Welds exactly equal positions; returns the index each input position maps to.
 std::vector<int> weld_exact(const std::vector<Vec3f>& pos) {
@@ -275,7 +276,8 @@ struct FaceFrame {
   std::array<int, 3> adj;    // face across the edge opposite vertex k, -1 on the border
 };
 
-}  // namespace
+}  // namespace geodesic_detail
+using namespace geodesic_detail;
 
 struct GeodesicField::Impl {
   SurfaceMesh sm;
@@ -340,7 +342,7 @@ void GeodesicField::Impl::build_mesh(const TriMesh& in) {
     const std::array<int, 3> v = {canon[tri[0]], canon[tri[1]], canon[tri[2]]};
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
     if (!(area3(in.positions[v[0]].cast<double>(), in.positions[v[1]].cast<double>(),
-                in.positions[v[2]].cast<double>()) >= kMinArea)) {
+                in.positions[v[2]].cast<double>()) >= kMinTriangleArea)) {
       continue;
     }
     std::array<int, 3> sorted = v;

@@ -11,10 +11,12 @@
 #include <string>
 
 namespace beyond {
-namespace {
+// Named, not anonymous: MeshLocator::Impl holds these types (a unity build would warn).
+namespace locator_detail {
 
-constexpr double kMinArea = 1e-12;  // m², projected (XZ) area below which a triangle is skipped
-constexpr double kSnap = 1e-9;      // barycentric weights below this become exactly 0
+constexpr double kMinProjectedArea =
+    1e-12;                      // m², projected (XZ) area below which a triangle is skipped
+constexpr double kSnap = 1e-9;  // barycentric weights below this become exactly 0
 constexpr int kLeafSize = 4;
 
 double cross2(double ax, double az, double bx, double bz) {
@@ -46,7 +48,8 @@ struct Node {
   int right = 0;  // inner: index of the right child
 };
 
-}  // namespace
+}  // namespace locator_detail
+using namespace locator_detail;
 
 struct MeshLocator::Impl {
   TriMesh mesh;
@@ -106,7 +109,7 @@ MeshLocator::MeshLocator(const TriMesh& mesh) : impl_(std::make_unique<Impl>()) 
     const Vec3d c = mesh.positions[tri[2]].cast<double>();
     const double area_xz =
         0.5 * std::abs(cross2(b.x() - a.x(), b.z() - a.z(), c.x() - a.x(), c.z() - a.z()));
-    if (!(area_xz >= kMinArea)) continue;
+    if (!(area_xz >= kMinProjectedArea)) continue;
     for (int k = 0; k < 3; ++k) m.tri_box[t].extend(mesh.positions[tri[k]]);
     centre[t] = m.tri_box[t].center();
     m.order.push_back(static_cast<int>(t));

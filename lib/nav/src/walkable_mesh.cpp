@@ -11,9 +11,9 @@ namespace beyond {
 
 namespace {
 
-constexpr float kWeldTol = 1e-4f;      // m: vertices closer than this merge
-constexpr double kMinAltitude = 1e-5;  // m: a triangle flatter than this is degenerate
-constexpr double kMinArea = 1e-10;     // m²
+constexpr float kWeldTol = 1e-4f;         // m: vertices closer than this merge
+constexpr double kMinAltitude = 1e-5;     // m: a triangle flatter than this is degenerate
+constexpr double kMinSliverArea = 1e-10;  // m²
 
 struct CellKey {
   int64_t x, y, z;
@@ -76,7 +76,7 @@ bool degenerate(const std::vector<Vec3f>& pos, const Vec3i& t) {
   const Vec3d c = pos[static_cast<size_t>(t[2])].cast<double>();
   const double twice_area = (b - a).cross(c - a).norm();
   const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-  return 0.5 * twice_area < kMinArea || twice_area / longest < kMinAltitude;
+  return 0.5 * twice_area < kMinSliverArea || twice_area / longest < kMinAltitude;
 }
 
 // Splits triangle edges that have another boundary vertex lying on them (T-junctions), so

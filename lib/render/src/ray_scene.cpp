@@ -4,6 +4,8 @@
 
 #include <embree3/rtcore.h>
 
+#include "embree_trace.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -40,16 +42,7 @@ bool valid_ray(const Vec3f& origin, const Vec3f& dir, float tnear, float tfar) {
          tfar >= tnear;
 }
 
-// Overloads so that one template serves the three packet widths.
-void trace(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit4* rh) {
-  rtcIntersect4(valid, s, c, rh);
-}
-void trace(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* rh) {
-  rtcIntersect8(valid, s, c, rh);
-}
-void trace(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* rh) {
-  rtcIntersect16(valid, s, c, rh);
-}
+using render_detail::trace;
 
 }  // namespace
 

@@ -1,7 +1,10 @@
+#include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/render/sensors.hpp>
 
 #include <embree3/rtcore.h>
+
+#include "embree_trace.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,7 +16,6 @@ namespace beyond {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 /// Object ids below this get a dense id -> category table; larger ones a sorted sparse list.
 constexpr int64_t kDenseIdLimit = int64_t{1} << 20;
 /// Colour of scenes that have none (linear).
@@ -340,15 +342,7 @@ void size_buffer(std::vector<T>& v, bool wanted, size_t n) {
     v.clear();
 }
 
-void trace(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit4* rh) {
-  rtcIntersect4(valid, s, c, rh);
-}
-void trace(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* rh) {
-  rtcIntersect8(valid, s, c, rh);
-}
-void trace(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* rh) {
-  rtcIntersect16(valid, s, c, rh);
-}
+using render_detail::trace;
 
 /// Traces every tile of the camera as 16 / W coherent W-wide packets.
 template <int W, class RayHitW>

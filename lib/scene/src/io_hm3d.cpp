@@ -51,16 +51,10 @@ uint32_t colour_of(int id) {
 }
 
 std::string hex(uint32_t rgb) {
-  char buf[8];
+  char buf[16];  // 6 digits for a 24-bit colour; room for any uint32_t
   std::snprintf(buf, sizeof buf, "%06X", rgb);
   return buf;
 }
-
-struct Hm3dObject {
-  int id = 0;
-  std::string category;
-  int region = -1;
-};
 
 /// An integer in [lo, hi] that is all of `text`, or nothing.
 std::optional<int> whole_int(const std::string& text, int lo, int hi) {
@@ -71,8 +65,11 @@ std::optional<int> whole_int(const std::string& text, int lo, int hi) {
   return static_cast<int>(v);
 }
 
-/// Reads <scene>.semantic.txt: the header line, then `id,RRGGBB,"category",region` per object.
-std::map<uint32_t, Hm3dObject> read_semantic_txt(const fs::path& path) {
+}  // namespace
+
+namespace io_detail {
+
+std::map<uint32_t, Hm3dObject> read_hm3d_semantic_txt(const fs::path& path) {
   std::istringstream in(read_file(path));
   std::string line;
   if (!std::getline(in, line) || line.find(kHm3dHeader) == std::string::npos)
@@ -119,7 +116,7 @@ std::map<uint32_t, Hm3dObject> read_semantic_txt(const fs::path& path) {
   return by_colour;
 }
 
-}  // namespace
+}  // namespace io_detail
 
 fs::path hm3d_semantic_txt_for(const fs::path& glb) {
   return glb.parent_path() / (hm3d_base(glb) + ".semantic.txt");
@@ -128,7 +125,7 @@ fs::path hm3d_semantic_txt_for(const fs::path& glb) {
 Scene load_hm3d(const fs::path& glb) {
   const fs::path txt = hm3d_semantic_txt_for(glb);
   const fs::path mesh = glb.parent_path() / (hm3d_base(glb) + ".semantic.glb");
-  const std::map<uint32_t, Hm3dObject> table = read_semantic_txt(txt);
+  const std::map<uint32_t, io_detail::Hm3dObject> table = io_detail::read_hm3d_semantic_txt(txt);
   if (!fs::exists(mesh)) throw InputError(txt.string(), "", "has no " + mesh.filename().string());
   Scene scene = load_mesh_assimp(mesh);
   scene.id = hm3d_base(glb);

@@ -3,6 +3,8 @@
 #include <beyond/core/io.hpp>
 #include <beyond/scene/scene.hpp>
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,5 +54,31 @@ void check_scene_id(const Scene& scene, const char* forbidden = "/\\");
 /// blue (uchar: the colours, or grey), faces as 3-index lists with an int object_id
 /// (face_object[t] for triangle t), as habitat's Replica and MP3D semantic meshes are.
 std::string encode_zup_ply(const Scene& scene, const std::vector<int32_t>& face_object);
+
+/// One object of an HM3D <scene>.semantic.txt line `id,RRGGBB,"category",region`.
+struct Hm3dObject {
+  int id = 0;            ///< in [1, 2^31)
+  std::string category;  ///< not empty, valid UTF-8 (it may hold commas)
+  int region = -1;       ///< in [-1, 2^31)
+};
+
+/// Reads an HM3D <scene>.semantic.txt: the "HM3D Semantic Annotations" header, then one object
+/// per line, keyed by its colour (never 000000, which is object 0). Ids and colours are unique.
+/// Throws InputError naming `path` and the line on anything else.
+std::map<uint32_t, Hm3dObject> read_hm3d_semantic_txt(const fs::path& path);
+
+/// What an MP3D <scan>.house gives a scene (the records habitat-sim reads: L R C O).
+struct Mp3dHouse {
+  std::vector<Floor> floors;                 ///< levels in order (one at 0 when there are none)
+  std::vector<Room> rooms;                   ///< regions; id = region index + 1
+  std::vector<std::string> categories;       ///< by category index ('#' read as a space)
+  std::vector<std::pair<int, int>> objects;  ///< (region index, category index) by object index,
+                                             ///< each -1 or in range
+};
+
+/// Reads an MP3D .house file ("ASCII 1.1", then records; those habitat-sim skips are skipped).
+/// Throws InputError naming `path` and the line on a short record, a field that is not a
+/// number in range, or records numbered out of order.
+Mp3dHouse read_mp3d_house(const fs::path& path);
 
 }  // namespace beyond::io_detail

@@ -88,21 +88,17 @@ std::string num(float v) {
   return o.str();
 }
 
-struct House {
-  std::vector<Floor> floors;
-  std::vector<Room> rooms;                   // id = region index + 1
-  std::vector<std::string> categories;       // by category index
-  std::vector<std::pair<int, int>> objects;  // (region index, category index) by object index
-};
+}  // namespace
 
-/// Reads the records habitat-sim reads (H L R C O E); the rest are skipped as it does.
-House read_house(const fs::path& path) {
+namespace io_detail {
+
+Mp3dHouse read_mp3d_house(const fs::path& path) {
   std::istringstream in(read_file(path));
   std::string line;
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != "ASCII 1.1") throw InputError(path.string(), "line 1", "is not \"ASCII 1.1\"");
-  House h;
+  Mp3dHouse h;
   for (int n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
@@ -177,7 +173,7 @@ House read_house(const fs::path& path) {
   return h;
 }
 
-}  // namespace
+}  // namespace io_detail
 
 fs::path mp3d_house_for(const fs::path& glb) {
   return glb.parent_path() / (glb.stem().string() + ".house");
@@ -186,7 +182,7 @@ fs::path mp3d_house_for(const fs::path& glb) {
 Scene load_mp3d(const fs::path& glb) {
   const fs::path house_path = mp3d_house_for(glb);
   const fs::path ply_path = glb.parent_path() / (glb.stem().string() + "_semantic.ply");
-  const House h = read_house(house_path);
+  const io_detail::Mp3dHouse h = io_detail::read_mp3d_house(house_path);
   if (!fs::exists(ply_path))
     throw InputError(house_path.string(), "", "has no " + ply_path.filename().string());
   io_detail::PlyMesh ply = io_detail::read_ply(ply_path);

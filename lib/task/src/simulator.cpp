@@ -1,3 +1,4 @@
+#include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/task/simulator.hpp>
 
@@ -8,8 +9,6 @@
 namespace beyond {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double deg2rad(double d) {
   return d * kPi / 180.0;
