@@ -12,8 +12,6 @@
 
 namespace beyond {
 
-namespace {}  // namespace
-
 namespace {
 
 torch::nn::AnyModule make_norm(const std::string& kind, int c) {

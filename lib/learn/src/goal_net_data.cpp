@@ -172,8 +172,6 @@ void SparseMap::to_dense(float* out) const {
   for (size_t i = 0; i < index.size(); ++i) out[index[i]] = value[i] / 255.f;
 }
 
-namespace {}  // namespace
-
 double transformed_yaw(double yaw, int t) {
   if (t & 1) yaw = kPi / 2 - yaw;
   if (t & 2) yaw = -yaw;

@@ -16,8 +16,6 @@
 
 namespace beyond {
 
-namespace {}  // namespace
-
 namespace {
 
 struct SampleSink {

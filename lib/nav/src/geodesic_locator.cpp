@@ -14,8 +14,8 @@ namespace beyond {
 // Named, not anonymous: MeshLocator::Impl holds these types (a unity build would warn).
 namespace locator_detail {
 
-constexpr double kMinProjectedArea =
-    1e-12;                      // m², projected (XZ) area below which a triangle is skipped
+// m², projected (XZ) area below which a triangle is skipped
+constexpr double kMinProjectedArea = 1e-12;
 constexpr double kSnap = 1e-9;  // barycentric weights below this become exactly 0
 constexpr int kLeafSize = 4;
 
