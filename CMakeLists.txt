@@ -12,6 +12,10 @@ endif()
 option(BEYOND_WERROR "Treat warnings as errors" ON)
 option(BEYOND_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(BEYOND_BUILD_BENCH "Build the benchmarks" ON)
+# lib/learn (libtorch): the learned pipelines and `beyond train`. OFF leaves them out, with the
+# suites that need them (test_learn, the end-to-end test_cli, ci_gate, fuzz_model_card); the TSan
+# build (`make tsan`) uses it, as the suites it runs (eval, episodes, report) never reach lib/learn.
+option(BEYOND_LEARN "Build lib/learn: the learned pipelines and beyond train" ON)
 # Unity build: each target's sources compiled in batches of 8 per translation unit, so the heavy
 # headers (Eigen, nlohmann-json, CGAL, libtorch, GoogleTest) are parsed once per batch rather than
 # once per file. A clean build, which CI pays three times over (GCC, ASan, TSan), takes about half

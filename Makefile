@@ -4,6 +4,11 @@ JOBS     ?= $(shell nproc)
 BEYOND   := $(BUILD)/bin/beyond
 SEED     ?= 1
 CMAKE_FLAGS ?=
+# Ninja schedules every object file as soon as its own inputs exist; CMake's Makefiles wait for
+# each library target to be complete before compiling the targets that link it, which left a
+# quarter of the two cores idle in a clean build (issue 18). A tree configured before keeps the
+# generator it has.
+GENERATOR ?= Ninja
 
 # Debian packages the build needs (headers + libraries + tools); python3 + python3-numpy for the
 # external agents' Python client (python/beyond_agent.py) and its tests; libtorch-dev (CPU) for
@@ -12,7 +17,8 @@ CMAKE_FLAGS ?=
 DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev \
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
             libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev \
-            python3 python3-numpy libtorch-dev libopenblas0-openmp libssl-dev assimp-testmodels
+            ninja-build python3 python3-numpy libtorch-dev libopenblas0-openmp libssl-dev \
+            assimp-testmodels
 
 .PHONY: all deps deps-san build test test-slurm demo models bench format clean install sanitize tsan fuzz fuzz-build
 
@@ -31,7 +37,7 @@ deps:
 	fi
 
 $(BUILD)/CMakeCache.txt:
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake -G '$(GENERATOR)' -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
@@ -102,7 +108,8 @@ models: build
 #    results, and three slow module tests whose code the others cover: the exact-geodesic check
 #    on the demo houses (4.5 minutes), Detour's links on the welded mesh (100 s) and the
 #    constant-potential selector replaying the nearest-frontier one (90 s).
-#  - `make tsan`: the eval, episode-generation and report suites under TSan.
+#  - `make tsan`: the eval, episode-generation and report suites under TSan (without lib/learn,
+#    which they never reach: BEYOND_LEARN=OFF).
 #  - `make fuzz FUZZ_SECONDS=N`: each fuzz target (tests/fuzz) for N seconds, FUZZ_JOBS at a time,
 #    from its checked-in corpus; a crash fails it and names the input (tests/fuzz/run.sh).
 #    FUZZ_CLOCK=cpu counts N in CPU seconds of each fuzzer; FUZZ_TIMEOUT is the per-input limit.
@@ -134,10 +141,10 @@ deps-san: deps
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends clang llvm >/dev/null; }
 
 $(SAN_BUILD)/CMakeCache.txt:
-	cmake -S . -B $(SAN_BUILD) $(SAN_CMAKE) -DBEYOND_SANITIZE=address,undefined -DBEYOND_FUZZ=ON
+	cmake -G '$(GENERATOR)' -S . -B $(SAN_BUILD) $(SAN_CMAKE) -DBEYOND_SANITIZE=address,undefined -DBEYOND_FUZZ=ON
 
 $(TSAN_BUILD)/CMakeCache.txt:
-	cmake -S . -B $(TSAN_BUILD) $(SAN_CMAKE) -DBEYOND_SANITIZE=thread
+	cmake -G '$(GENERATOR)' -S . -B $(TSAN_BUILD) $(SAN_CMAKE) -DBEYOND_SANITIZE=thread -DBEYOND_LEARN=OFF
 
 sanitize: deps-san $(SAN_BUILD)/CMakeCache.txt
 	cmake --build $(SAN_BUILD) -j $(JOBS)

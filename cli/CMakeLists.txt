@@ -1,4 +1,7 @@
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT BEYOND_LEARN)
+  list(REMOVE_ITEM cli_srcs ${CMAKE_CURRENT_SOURCE_DIR}/cmd_train.cpp)  # beyond train is lib/learn's
+endif()
 add_executable(beyond ${cli_srcs})
 target_compile_options(beyond PRIVATE ${BEYOND_WARNINGS})
 # File by file: every command's source has its own Options and run() (see BEYOND_UNITY).

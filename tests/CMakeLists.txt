@@ -7,7 +7,12 @@ set(BEYOND_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set(BEYOND_TEST_FIXTURE_DEPS_eval episodes)    # episode sets generated for the runs under test
 set(BEYOND_TEST_FIXTURE_DEPS_cli core)         # the binary is what cli tests run
 set(BEYOND_TEST_FIXTURE_DEPS_learn episodes)   # episode sets the trainer rolls
-foreach(module core scene nav render task episodes mapping agents learn eval report cli)
+set(test_modules core scene nav render task episodes mapping agents learn eval report cli)
+if(NOT BEYOND_LEARN)
+  # The end-to-end suites drive the whole binary, learned pipelines and beyond train included.
+  list(REMOVE_ITEM test_modules learn cli)
+endif()
+foreach(module ${test_modules})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(srcs)
     add_executable(test_${module} ${srcs})
@@ -41,10 +46,12 @@ endforeach()
 # The CI regression gate: the pipelines of .ci/gate_pipelines on a small fixed episode set of the
 # demo scenes, checked against the committed thresholds .ci/thresholds.json by
 # `beyond report --thresholds` (exit 1 on a violated threshold fails the test).
-add_test(NAME ci_gate COMMAND bash ${CMAKE_SOURCE_DIR}/.ci/gate.sh $<TARGET_FILE:beyond>
-                              ${CMAKE_BINARY_DIR}/ci_gate)
-# COST: ctest starts the longest tests first (a clean clone has no timing record of its own).
-set_tests_properties(ci_gate PROPERTIES TIMEOUT 1200 COST 200)
+if(BEYOND_LEARN)  # the gate runs the learned pipelines too (.ci/gate_pipelines)
+  add_test(NAME ci_gate COMMAND bash ${CMAKE_SOURCE_DIR}/.ci/gate.sh $<TARGET_FILE:beyond>
+                                ${CMAKE_BINARY_DIR}/ci_gate)
+  # COST: ctest starts the longest tests first (a clean clone has no timing record of its own).
+  set_tests_properties(ci_gate PROPERTIES TIMEOUT 1200 COST 200)
+endif()
 
 # The C++ package: install into a fresh prefix, build examples/custom_agent against it with
 # find_package(beyond), evaluate its own registered agent (.ci/package_test.sh).

@@ -137,6 +137,19 @@ TEST(GoalNet, SaveThenLoadPredictsIdenticallyAndChecksTheCard) {
     EXPECT_NE(std::string(e.what()).find("sha256"), std::string::npos) << e.what();
   }
   EXPECT_THROW(GoalNet::load(fixture().dir / "models" / "nothing"), InputError);
+  // A card whose kind or sha256 is not a string (found by fuzz_model_card): an input error that
+  // names the field, not a JSON library exception.
+  for (const char* field : {"kind", "sha256"}) {
+    json bad = card;
+    bad[field] = 1386.35;
+    write_file_atomic(dir / "card.json", bad.dump());
+    try {
+      GoalNet::load(dir);
+      ADD_FAILURE() << "a card with a numeric " << field << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(GoalNetTraining, TinyConfigOverfitsAFewEpisodes) {

@@ -21,6 +21,14 @@ torch::nn::AnyModule make_norm(const std::string& kind, int c) {
   return torch::nn::AnyModule(torch::nn::GroupNorm(groups, c));
 }
 
+/// The card's string field KEY, or "" when it is absent; any other type is bad input.
+std::string card_string(const json& card, const fs::path& card_path, const char* key) {
+  const auto it = card.find(key);
+  if (it == card.end()) return {};
+  if (!it->is_string()) throw InputError(card_path.string(), key, "must be a string");
+  return it->get<std::string>();
+}
+
 }  // namespace
 
 EncoderBlockImpl::EncoderBlockImpl(int in, int out, bool separable, const std::string& norm) {
@@ -184,11 +192,11 @@ json read_model_card(const fs::path& model_dir, const std::string& kind) {
                      "no model card (a model directory holds card.json "
                      "and model.pt)");
   const json card = read_json(card_path);
-  if (!card.is_object() || card.value("kind", std::string()) != kind)
+  if (!card.is_object() || card_string(card, card_path, "kind") != kind)
     throw InputError(card_path.string(), "kind", "not a " + kind + " model card");
   if (!card.contains("config")) throw InputError(card_path.string(), "config", "missing");
   if (!fs::is_regular_file(model)) throw InputError(model.string(), "", "missing model file");
-  const std::string want = card.value("sha256", std::string());
+  const std::string want = card_string(card, card_path, "sha256");
   const std::string got = sha256_file(model);
   if (want != got)
     throw InputError(card_path.string(), "sha256",
