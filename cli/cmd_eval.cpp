@@ -25,6 +25,7 @@ struct Options {
   bool list = false;
   bool body_given = false, agent_given = false;
   uint64_t seed = 1;
+  beyond::cli::SceneLoadArgs load;  ///< as gen-episodes was given
 };
 
 std::string body_preset(const Options& o) {
@@ -125,6 +126,7 @@ int run(const Options& a) {
   o.sensor = sensor_preset(a.sensor);
   o.agent = agent_preset(body_preset(a));
   o.cache_dir = a.cache;
+  o.scene_load = a.load.choice();
   o.threads = a.threads;
   o.resume = a.resume;
   o.shard = parse_shard(a.shard);
@@ -186,6 +188,7 @@ beyond::cli::Runner setup(CLI::App& sub) {
   sub.add_option("--record", o->record,
                  "trajectories: add each episode's positions, yaws and actions to its line");
   sub.add_flag("--json", o->json_out, "Print the summary (or listing) as JSON");
+  beyond::cli::add_scene_load_options(sub, o->load);
   sub.footer(
       "Exit codes: 0 ok, 2 bad input or usage (one line naming the file and field), 3 a "
       "runtime failure.");

@@ -7,6 +7,7 @@
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/mp3d.hpp>
+#include <beyond/scene/name_patterns.hpp>
 #include <beyond/scene/replica.hpp>
 
 #include <iostream>
@@ -20,13 +21,13 @@ struct Options {
   std::string scene;
   std::string layout;
   std::string out;
-  std::string doors = "open";
+  SceneLoadArgs load;
 };
 
 int run(const Options& o) {
-  LoadOptions lo;
-  lo.doors = door_mode_from_string(o.doors);
-  const Scene scene = load_scene(o.scene, lo);
+  const SceneLoadChoice choice = o.load.choice();
+  const Scene scene =
+      load_scene(o.scene, choice, NamePatternTable::user_then_builtin(choice.name_patterns));
   fs::path written;
   if (o.layout == "hm3d") {
     save_hm3d(scene, o.out);
@@ -64,6 +65,6 @@ BEYOND_COMMAND(
           ->required()
           ->check(CLI::IsMember({"beyond", "hm3d", "mp3d", "replica"}));
       sub.add_option("--out", o->out, "Output folder")->required();
-      beyond::cli::add_doors_option(sub, o->doors);
+      add_scene_load_options(sub, o->load);
       return [=] { return beyond::cli::run(*o); };
     });

@@ -22,6 +22,7 @@ struct Options {
   std::string task = "objectnav";
   int per_set = 0;
   int starts_per_goal = 0;
+  beyond::cli::SceneLoadArgs load;
 };
 
 int run(const Options& o) {
@@ -48,6 +49,7 @@ int run(const Options& o) {
   g.seed = o.seed;
   g.threads = o.threads;
   g.cache_dir = o.cache;
+  g.scene_load = o.load.choice();
   if (!o.categories.empty()) g.categories = CategoryTable::from_json_file(o.categories);
   fs::path scenes_dir = fs::absolute(o.scenes).lexically_normal();
   if (scenes_dir.filename().empty()) scenes_dir = scenes_dir.parent_path();
@@ -135,5 +137,6 @@ BEYOND_COMMAND(
                      "Detour searches, Habitat's way; slow, for comparison)")
           ->capture_default_str();
       sub.add_flag("--json", o->json_out, "Print the summary as JSON");
+      beyond::cli::add_scene_load_options(sub, o->load);
       return [o] { return run(*o); };
     });

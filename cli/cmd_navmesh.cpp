@@ -8,6 +8,7 @@
 #include <beyond/nav/agent.hpp>
 #include <beyond/nav/navmesh.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -24,7 +25,7 @@ struct Options {
   std::string cache;
   bool json_out = false;
   int top = 5;
-  std::string doors = "open";
+  beyond::cli::SceneLoadArgs load;
 };
 
 /// The body preset: --body, or the deprecated --agent (with a warning).
@@ -39,9 +40,9 @@ int run(const Options& o) {
   using namespace beyond;
   const AgentSpec agent = agent_preset(body_preset(o));
   if (o.top < 0) throw UsageError("--top must be >= 0");
-  LoadOptions lo;
-  lo.doors = door_mode_from_string(o.doors);
-  const Scene scene = load_scene(o.scene, lo);
+  const SceneLoadChoice choice = o.load.choice();
+  const Scene scene =
+      load_scene(o.scene, choice, NamePatternTable::user_then_builtin(choice.name_patterns));
   const NavMeshSettings settings = agent.navmesh_settings();
   const auto t0 = std::chrono::steady_clock::now();
   const NavMesh nav = o.cache.empty() ? NavMesh::build(scene, settings)
@@ -76,7 +77,7 @@ int run(const Options& o) {
               {"area_m2", nav.area()},
               {"islands", isl}};
     if (!o.export_obj.empty()) j["export"] = o.export_obj;
-    j["doors"] = o.doors;
+    j["doors"] = o.load.doors;
     j["open_sky_walkable"] = scene.open_sky_walkable;
     std::cout << j.dump(2) << "\n";
     return kExitOk;
@@ -120,7 +121,7 @@ BEYOND_COMMAND(
                      "Cache folder: load the navmesh from it, or build and store it");
       sub.add_option("--top", o->top, "Islands to list, largest first")->capture_default_str();
       sub.add_flag("--json", o->json_out, "Print JSON instead of text");
-      beyond::cli::add_doors_option(sub, o->doors);
+      beyond::cli::add_scene_load_options(sub, o->load);
       return [=] {
         o->body_given = body->count() > 0;
         o->agent_given = agent->count() > 0;

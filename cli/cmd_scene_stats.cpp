@@ -25,9 +25,8 @@ struct Options {
   bool body_given = false, agent_given = false;
   std::string cache = ".cache/navmesh";
   bool no_nav = false;
-  std::string name_patterns;
   bool explain = false;
-  std::string doors = "open";
+  beyond::cli::SceneLoadArgs load;
 };
 
 /// scene-stats --explain: what each named element of each scene was taken for, and why.
@@ -94,15 +93,13 @@ int run(const Options& o) {
   std::vector<ComplexityResult> nav;
   const std::string body = body_preset(o);
   const AgentSpec agent = agent_preset(body);
-  const NamePatternTable patterns =
-      o.name_patterns.empty()
-          ? NamePatternTable::builtin()
-          : NamePatternTable::from_json_file(o.name_patterns).then(NamePatternTable::builtin());
+  const SceneLoadChoice choice = o.load.choice();
+  const NamePatternTable patterns = NamePatternTable::user_then_builtin(choice.name_patterns);
   std::vector<std::pair<std::string, std::vector<NamedElement>>> explained;
   for (const auto& path : list_scenes(o.scenes)) {
     LoadOptions lo;
     lo.name_patterns = &patterns;
-    lo.doors = door_mode_from_string(o.doors);
+    lo.doors = choice.doors;
     std::vector<NamedElement> elements;
     lo.named_elements = &elements;
     const Scene scene = load_scene(path, lo);
@@ -177,13 +174,10 @@ BEYOND_COMMAND(
       sub.add_option("--cache", o->cache, "Navmesh cache folder")->capture_default_str();
       sub.add_flag("--no-nav", o->no_nav, "Skip the navmesh and the navigation complexity");
       sub.add_option("--out", o->out, "Write to this file instead of stdout");
-      sub.add_option("--name-patterns", o->name_patterns,
-                     "For meshes without a sidecar: name rules (beyond-name-patterns/1 JSON) tried "
-                     "before the built-in ones (lib/scene/data/name_patterns.json)");
       sub.add_flag("--explain", o->explain,
                    "List each named element of each scene: the object, category and goal class "
                    "it was taken for, and the rule that decided (instead of the statistics)");
-      beyond::cli::add_doors_option(sub, o->doors);
+      beyond::cli::add_scene_load_options(sub, o->load);
       return [=] {
         o->body_given = body->count() > 0;
         o->agent_given = agent->count() > 0;

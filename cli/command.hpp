@@ -2,6 +2,7 @@
 /// @file Subcommand registry. Each cli/cmd_*.cpp registers itself with BEYOND_COMMAND; the
 /// setup function declares the subcommand's options and returns the function that runs it.
 #include <CLI/CLI.hpp>
+#include <beyond/scene/io.hpp>
 
 #include <functional>
 #include <string>
@@ -13,13 +14,22 @@ using Setup = std::function<Runner(CLI::App& sub)>;
 
 bool register_command(const char* name, const char* description, Setup setup);
 
-/// --doors open|closed|as-modelled (beyond::DoorMode), for the commands that load scenes.
-inline void add_doors_option(CLI::App& sub, std::string& doors) {
-  sub.add_option("--doors", doors,
+/// --doors and --name-patterns, for the commands that load scenes (beyond::SceneLoadChoice).
+struct SceneLoadArgs {
+  std::string doors = "open";
+  std::string name_patterns;
+  SceneLoadChoice choice() const { return {door_mode_from_string(doors), name_patterns}; }
+};
+
+inline void add_scene_load_options(CLI::App& sub, SceneLoadArgs& a) {
+  sub.add_option("--doors", a.doors,
                  "Door leaves of a model without a sidecar (IFC: drawn closed): open leaves them "
                  "out, closed fills each door's bounds, as-modelled keeps them")
       ->check(CLI::IsMember({"open", "closed", "as-modelled"}))
       ->capture_default_str();
+  sub.add_option("--name-patterns", a.name_patterns,
+                 "For meshes without a sidecar: name rules (beyond-name-patterns/1 JSON) tried "
+                 "before the built-in ones (lib/scene/data/name_patterns.json)");
 }
 
 }  // namespace beyond::cli

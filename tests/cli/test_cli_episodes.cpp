@@ -230,6 +230,78 @@ TEST(CliEpisodes, ARealIfcHouseIsWalkableWithItsDoorsOpenAndTheOracleReachesEver
   EXPECT_GE(success, 0.95 * n);
 }
 
+TEST(CliEpisodes, GenEpisodesAndEvalLoadScenesWithTheUsersDoorsAndNamePatterns) {
+  const std::string house = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc";
+  ASSERT_TRUE(fs::exists(house)) << house << " missing: `make deps` installs assimp-testmodels";
+  const std::string spec = (fs::path(BEYOND_SOURCE_DIR) / "episodes/specs/demo.json").string();
+  // The user's table makes the desk a dining table, a class the house has none of otherwise.
+  const fs::path mine = work() / "desk_is_a_table.json";
+  write_file_atomic(mine, R"({"format": "beyond-name-patterns/1",
+                              "rules": [{"suffix": "buerotisch", "category": "dining table"}]})");
+  const fs::path eps = work() / "fzk_user_table";
+  const CliResult gen =
+      run("-q gen-episodes --scenes " + house + " --split test --spec " + spec +
+          " --per-class 4 --seed 1 --name-patterns " + mine.string() + " --out " + eps.string());
+  ASSERT_EQ(gen.rc, 0) << gen.err;
+  std::map<std::string, int> per_class;
+  const json set1 = read_json(eps / "set1/content/AC14-FZK-Haus.json.gz");
+  for (const json& e : set1["episodes"]) ++per_class[e["object_category"].get<std::string>()];
+  EXPECT_GT(per_class["dining table"], 0);
+  EXPECT_EQ(per_class.size(), 4u);  // with the bed, the chairs and the toilet
+  const json load = read_json(eps / "summary.json")["scene_load"];
+  EXPECT_EQ(load["doors"], "open");
+  EXPECT_EQ(load["name_patterns"], fs::absolute(mine).lexically_normal().string());
+  EXPECT_EQ(load["name_patterns_fnv1a"].get<std::string>().size(), 16u);
+
+  int total = 0;
+  for (const auto& [c, n] : per_class) total += n;
+  // The oracle, given the same table, reaches every goal; behind closed doors it cannot reach the
+  // goals in other rooms.
+  auto successes = [&](const std::string& name, const std::string& load_args) {
+    const fs::path out = work() / name;
+    const CliResult ev = run("-q eval --episodes " + (eps / "set1").string() +
+                             " --pipeline oracle --scenes-dir /usr/share/assimp/models --seed 1 " +
+                             load_args + " --out " + out.string());
+    EXPECT_EQ(ev.rc, 0) << ev.err;
+    int n = 0, success = 0;
+    std::istringstream lines(read_file(out / "results.jsonl"));
+    for (std::string line; std::getline(lines, line); ++n)
+      success += json::parse(line)["success"].get<double>() > 0.5 ? 1 : 0;
+    EXPECT_EQ(n, total);
+    return success;
+  };
+  const int open = successes("fzk_user_table_open", "--name-patterns " + mine.string());
+  EXPECT_GE(open, 0.9 * total);
+  EXPECT_LT(successes("fzk_user_table_closed", "--doors closed --name-patterns " + mine.string()),
+            open);
+  // A run resumes only with the choice it was made with.
+  const CliResult other =
+      run("-q eval --episodes " + (eps / "set1").string() +
+          " --pipeline oracle --scenes-dir /usr/share/assimp/models --seed 1 --resume --out " +
+          (work() / "fzk_user_table_open").string());
+  EXPECT_EQ(other.rc, 2);
+  EXPECT_NE(other.err.find("--resume"), std::string::npos) << other.err;
+
+  // A missing table: one line naming it, exit 2, nothing written.
+  const fs::path none = work() / "no_such_table.json";
+  const fs::path eps2 = work() / "fzk_no_table";
+  const CliResult bad =
+      run("-q gen-episodes --scenes " + house + " --split test --spec " + spec +
+          " --per-class 1 --name-patterns " + none.string() + " --out " + eps2.string());
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find(none.string()), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_FALSE(fs::exists(eps2));
+  const fs::path run_dir = work() / "fzk_no_table_run";
+  const CliResult bad_eval = run("-q eval --episodes " + (eps / "set1").string() +
+                                 " --pipeline oracle --scenes-dir /usr/share/assimp/models "
+                                 "--name-patterns " +
+                                 none.string() + " --out " + run_dir.string());
+  EXPECT_EQ(bad_eval.rc, 2);
+  EXPECT_NE(bad_eval.err.find(none.string()), std::string::npos) << bad_eval.err;
+  EXPECT_FALSE(fs::exists(run_dir / "manifest.json"));
+}
+
 TEST(CliEpisodes, ExportSceneWritesLayoutsThatEveryCommandReadsBackAlike) {
   const fs::path w = work() / "export";
   ASSERT_EQ(run("gen-scenes --out " + (w / "gen").string() + " --count 1 --seed 3").rc, 0);

@@ -89,18 +89,20 @@ json GenerationSummary::to_json() const {
     b["generated"] = b["generated"].get<int64_t>() + c.generated;
     b["candidates"] = b["candidates"].get<uint64_t>() + c.candidates;
   }
-  return {{"scenes", scenes},
-          {"episodes", episodes()},
-          {"requested", requested()},
-          {"seconds", seconds},
-          {"seconds_by_stage",
-           {{"navmesh", navmesh_seconds},
-            {"view_points", view_point_seconds},
-            {"geodesic_fields", field_seconds},
-            {"sampling", sampling_seconds}}},
-          {"bins", bins},
-          {"cells", jc},
-          {"objects", jo}};
+  json j{{"scenes", scenes},
+         {"episodes", episodes()},
+         {"requested", requested()},
+         {"seconds", seconds},
+         {"seconds_by_stage",
+          {{"navmesh", navmesh_seconds},
+           {"view_points", view_point_seconds},
+           {"geodesic_fields", field_seconds},
+           {"sampling", sampling_seconds}}},
+         {"bins", bins},
+         {"cells", jc},
+         {"objects", jo}};
+  if (!scene_load.is_null()) j["scene_load"] = scene_load;
+  return j;
 }
 
 std::string GenerationSummary::table() const {
@@ -239,13 +241,16 @@ GeneratedSets generate_episode_sets(const std::vector<fs::path>& scene_paths,
     }
   }
   GenerationSummary& summary = out.summary;
+  const NamePatternTable patterns =
+      NamePatternTable::user_then_builtin(opt.scene_load.name_patterns);
+  summary.scene_load = opt.scene_load.to_json();
   const uint64_t total_slots = static_cast<uint64_t>(scene_paths.size()) * spec.bins.size() *
                                classes.size() * static_cast<uint64_t>(spec.episodes_per_class);
   std::optional<Progress> progress;
   if (opt.progress) progress.emplace("gen-episodes", total_slots);
 
   for (const fs::path& path : scene_paths) {
-    const GenScene gs = load_gen_scene(path, agent, opt, summary);
+    const GenScene gs = load_gen_scene(path, agent, opt, patterns, summary);
     const Scene& scene = gs.scene;
     const NavMesh& navmesh = gs.navmesh;
     const TriMesh& walk = gs.walk;

@@ -68,13 +68,16 @@ GeneratedSets generate_pointnav_sets(const std::vector<fs::path>& scene_paths,
   out.datasets.resize(spec.bins.size());
   for (auto& d : out.datasets) d.task = EpisodeDataset::Task::PointNav;
   GenerationSummary& summary = out.summary;
+  const NamePatternTable patterns =
+      NamePatternTable::user_then_builtin(opt.scene_load.name_patterns);
+  summary.scene_load = opt.scene_load.to_json();
   const uint64_t total_slots =
       static_cast<uint64_t>(scene_paths.size()) * spec.bins.size() * static_cast<uint64_t>(per_set);
   std::optional<Progress> progress;
   if (opt.progress) progress.emplace("gen-episodes pointnav", total_slots);
 
   for (const fs::path& path : scene_paths) {
-    const GenScene gs = load_gen_scene(path, agent, opt, summary);
+    const GenScene gs = load_gen_scene(path, agent, opt, patterns, summary);
     const TriMesh& walk = gs.walk;
 
     // Triangles on islands large enough for a start (Habitat's island-radius rule). Goals are

@@ -7,6 +7,7 @@
 #include <beyond/nav/navmesh.hpp>
 #include <beyond/nav/trimesh.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -72,8 +73,9 @@ struct GenScene {
 /// Loads the scene at `path` and builds its navmesh for `agent`; records the scene in
 /// summary.scenes and the navmesh time in summary.navmesh_seconds.
 inline GenScene load_gen_scene(const fs::path& path, const AgentSpec& agent,
-                               const GenerateOptions& opt, GenerationSummary& summary) {
-  Scene scene = load_scene(path);
+                               const GenerateOptions& opt, const NamePatternTable& patterns,
+                               GenerationSummary& summary) {
+  Scene scene = load_scene(path, opt.scene_load, patterns);
   summary.scenes.push_back(scene.id);
   std::string id = opt.scene_prefix.empty() ? path.filename().string()
                                             : opt.scene_prefix + "/" + path.filename().string();

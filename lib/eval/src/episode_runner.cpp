@@ -133,12 +133,13 @@ EvalContext::EvalContext(const EvalOptions& o, EpisodeDataset::Task t,
       category_ids(ids),
       config(t == EpisodeDataset::Task::PointNav ? TaskConfig::pointnav()
                                                  : TaskConfig::objectnav()),
-      camera(o.sensor) {}
+      camera(o.sensor),
+      patterns(NamePatternTable::user_then_builtin(o.scene_load.name_patterns)) {}
 
 std::unique_ptr<EvalScene> load_eval_scene(SceneJob& job, const EpisodeDataset& dataset,
                                            const EvalContext& ctx) {
   const EvalOptions& o = ctx.options;
-  const Scene scene = load_scene(job.path);
+  const Scene scene = load_scene(job.path, o.scene_load, ctx.patterns);
   auto ls = std::make_unique<EvalScene>(
       o.cache_dir.empty() ? NavMesh::build(scene, o.agent.navmesh_settings())
                           : NavMesh::build_cached(scene, o.agent.navmesh_settings(), o.cache_dir));

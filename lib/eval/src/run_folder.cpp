@@ -86,6 +86,7 @@ json eval_fingerprint(const EvalOptions& o, const std::string& episodes_hash) {
           {"classes", classes}};
   // Only when set, so the runs written before the option existed still resume.
   if (o.record_trajectories) fp["record"] = json::array({"trajectories"});
+  if (json load = o.scene_load.to_json(); !load.is_null()) fp["scene_load"] = std::move(load);
   return fp;
 }
 

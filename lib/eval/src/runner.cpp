@@ -224,12 +224,12 @@ EvalSummary run_eval(const EvalOptions& o) {
       select_episodes(dataset, o.classes, o.shard, o.max_episodes);
   // Scenes must exist before anything is written.
   std::vector<SceneJob> jobs = plan_scenes(selected, o.episodes, o.scenes_dir);
+  const EvalContext ctx(o, dataset.task, &dataset.category_to_task_category_id);
   const std::unique_ptr<ResultStore> store =
       open_run_folder(o, eval_fingerprint(o, dataset_hash(o.episodes)), agent_name);
   const int skipped = skip_done(jobs, *store);
   const int todo = static_cast<int>(selected.size()) - skipped;
 
-  const EvalContext ctx(o, dataset.task, &dataset.category_to_task_category_id);
   RunProgress progress(o, todo);
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   for (auto& job : jobs)

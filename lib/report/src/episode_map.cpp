@@ -3,6 +3,7 @@
 #include <beyond/nav/navmesh.hpp>
 #include <beyond/report/episode_map.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
 #include <beyond/task/habitat_io.hpp>
 
 #include <Eigen/Geometry>
@@ -436,7 +437,8 @@ cv::Mat draw_map(const LoadedScene& ls, const EpisodeContent& c, const Trajector
 std::string group_key(const EpisodeMapRequest& r) {
   return r.scene_file.lexically_normal().string() + "\n" +
          std::to_string(r.agent.navmesh_settings().hash()) + "\n" +
-         r.cache_dir.lexically_normal().string();
+         r.cache_dir.lexically_normal().string() + "\n" + to_string(r.scene_load.doors) + "\n" +
+         r.scene_load.name_patterns.lexically_normal().string();
 }
 
 }  // namespace
@@ -506,7 +508,8 @@ std::vector<fs::path> draw_episode_maps(const std::vector<EpisodeMapRequest>& re
     if (!fs::exists(first.scene_file))
       throw InputError(first.scene_file.string(), "", "scene not found");
     LoadedScene ls;
-    ls.scene = load_scene(first.scene_file);
+    ls.scene = load_scene(first.scene_file, first.scene_load,
+                          NamePatternTable::user_then_builtin(first.scene_load.name_patterns));
     const NavMeshSettings settings = first.agent.navmesh_settings();
     ls.nav = first.cache_dir.empty() ? NavMesh::build(ls.scene, settings)
                                      : NavMesh::build_cached(ls.scene, settings, first.cache_dir);

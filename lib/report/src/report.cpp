@@ -9,6 +9,7 @@
 #include <beyond/report/thresholds.hpp>
 #include <beyond/scene/categories.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/name_patterns.hpp>
 #include <beyond/scene/stats.hpp>
 #include <beyond/task/scene_path.hpp>
 
@@ -84,19 +85,28 @@ struct Figure {
   std::vector<fs::path> files;
 };
 
-/// Scene statistics: from the file, or computed from the scenes the manifests name.
+/// How the run loaded its scenes (eval --doors, --name-patterns), from its fingerprint.
+SceneLoadChoice run_scene_load(const RunInfo& run) {
+  return SceneLoadChoice::from_json(
+      run.fingerprint.contains("scene_load") ? run.fingerprint.at("scene_load") : json(),
+      (run.dir / "manifest.json").string());
+}
+
+/// Scene statistics: from the file, or computed from the scenes the manifests name (each loaded
+/// as the first run that names it loaded it).
 std::optional<json> scene_stats(const ReportOptions& o, const LoadedRuns& runs) {
   if (!o.scene_stats.empty()) return read_json(o.scene_stats);
   if (!o.compute_scene_stats) return std::nullopt;
-  std::map<std::string, fs::path> paths;  // scene label -> file
+  std::map<std::string, std::pair<fs::path, SceneLoadChoice>> paths;  // scene label -> file
   for (const auto& r : runs.records) {
     if (paths.count(r.scene)) continue;
     const RunInfo& run = runs.runs[static_cast<size_t>(r.run)];
-    paths[r.scene] = scene_path(run.scenes_dir, r.scene_id);
+    paths[r.scene] = {scene_path(run.scenes_dir, r.scene_id), run_scene_load(run)};
   }
   json arr = json::array();
   const CategoryTable cats = CategoryTable::thesis_default();
-  for (const auto& [label, path] : paths) {
+  for (const auto& [label, scene] : paths) {
+    const auto& [path, load] = scene;
     std::error_code ec;
     if (!fs::is_regular_file(path, ec) && !fs::is_directory(path, ec)) {
       log_warn("report: scene " + path.string() +
@@ -104,7 +114,8 @@ std::optional<json> scene_stats(const ReportOptions& o, const LoadedRuns& runs) 
       return std::nullopt;
     }
     try {
-      json j = to_json(compute_stats(load_scene(path), cats));
+      json j = to_json(compute_stats(
+          load_scene(path, load, NamePatternTable::user_then_builtin(load.name_patterns)), cats));
       j["scene"] = label;
       arr.push_back(j);
     } catch (const Error& e) {
@@ -273,6 +284,7 @@ void make_maps(const ReportOptions& o, const LoadedRuns& runs, std::vector<Figur
           run.fingerprint.contains("agent")
               ? agent_spec_from_json(run.fingerprint["agent"], (run.dir / "manifest.json").string())
               : agent_preset("habitat-mp3d-2020");
+      q.scene_load = run_scene_load(run);
       q.cache_dir = o.cache_dir;
       q.title = key.first + " " + key.second + (which == 0 ? " best: " : " worst: ") + r->scene +
                 " ep " + r->episode_id + " (" + r->category + "), " +

@@ -4,6 +4,7 @@
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
+#include <beyond/core/rng.hpp>
 #include <beyond/core/text.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
@@ -11,6 +12,7 @@
 #include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <optional>
@@ -214,6 +216,49 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
   }
   scene.validate(path.string());
   return scene;
+}
+
+Scene load_scene(const fs::path& path, const SceneLoadChoice& choice,
+                 const NamePatternTable& patterns) {
+  LoadOptions lo;
+  lo.doors = choice.doors;
+  lo.name_patterns = &patterns;
+  return load_scene(path, lo);
+}
+
+json SceneLoadChoice::to_json() const {
+  if (doors == DoorMode::Open && name_patterns.empty()) return nullptr;
+  json j{{"doors", to_string(doors)}};
+  if (!name_patterns.empty()) {
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx",
+                  static_cast<unsigned long long>(fnv1a64(read_file(name_patterns))));
+    j["name_patterns"] = fs::absolute(name_patterns).lexically_normal().string();
+    j["name_patterns_fnv1a"] = hash;
+  }
+  return j;
+}
+
+SceneLoadChoice SceneLoadChoice::from_json(const json& j, const std::string& source) {
+  SceneLoadChoice c;
+  if (j.is_null()) return c;
+  if (!j.is_object()) throw InputError(source, "scene_load", "must be an object");
+  auto text = [&](const char* key) -> std::string {
+    const auto it = j.find(key);
+    if (it == j.end()) return {};
+    if (!it->is_string())
+      throw InputError(source, std::string("scene_load.") + key, "must be a string");
+    return it->get<std::string>();
+  };
+  if (const std::string doors = text("doors"); !doors.empty()) {
+    try {
+      c.doors = door_mode_from_string(doors, "doors");
+    } catch (const UsageError& e) {
+      throw InputError(source, "scene_load.doors", e.what());
+    }
+  }
+  c.name_patterns = text("name_patterns");
+  return c;
 }
 
 const char* to_string(DoorMode mode) {

@@ -245,6 +245,10 @@ const NamePatternTable& NamePatternTable::builtin() {
   return t;
 }
 
+NamePatternTable NamePatternTable::user_then_builtin(const fs::path& file) {
+  return file.empty() ? builtin() : from_json_file(file).then(builtin());
+}
+
 NamePatternTable NamePatternTable::then(const NamePatternTable& fallback) const {
   NamePatternTable t = *this;
   t.rules_.insert(t.rules_.end(), fallback.rules_.begin(), fallback.rules_.end());

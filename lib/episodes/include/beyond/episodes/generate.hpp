@@ -19,6 +19,7 @@
 #include <beyond/episodes/spec.hpp>
 #include <beyond/episodes/view_points.hpp>
 #include <beyond/scene/categories.hpp>
+#include <beyond/scene/io.hpp>
 #include <beyond/task/episode.hpp>
 
 #include <map>
@@ -43,7 +44,8 @@ struct GenerateOptions {
   /// relative to its scenes folder); empty = the mesh file name alone.
   std::string scene_prefix;
   DistanceMethod method = DistanceMethod::kExactField;
-  bool progress = true;  ///< progress line on stderr
+  bool progress = true;        ///< progress line on stderr
+  SceneLoadChoice scene_load;  ///< --doors, --name-patterns (eval must be given the same)
 };
 
 /// Rejected candidate starts, by reason.
@@ -88,6 +90,7 @@ struct GenerationSummary {
   std::vector<std::string> scenes;
   double seconds = 0;  ///< wall time of the whole generation
   double navmesh_seconds = 0, view_point_seconds = 0, field_seconds = 0, sampling_seconds = 0;
+  json scene_load;  ///< GenerateOptions::scene_load.to_json(); written only when not null
   uint64_t episodes() const;
   uint64_t requested() const;
   json to_json() const;

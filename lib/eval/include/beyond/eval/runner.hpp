@@ -27,6 +27,7 @@
 #include <beyond/core/io.hpp>
 #include <beyond/nav/agent.hpp>
 #include <beyond/render/camera.hpp>
+#include <beyond/scene/io.hpp>
 #include <beyond/task/episode.hpp>
 
 #include <cstdint>
@@ -60,6 +61,8 @@ struct EvalOptions {
   std::vector<std::string> classes;  ///< only these categories; empty = all
   uint64_t seed = 1;
   bool record_trajectories = false;  ///< --record trajectories (part of the fingerprint)
+  /// --doors, --name-patterns: as the episodes were generated (part of the fingerprint).
+  SceneLoadChoice scene_load;
   std::string tool_version = "unknown";
   bool progress = true;
   /// Makes each worker's agent; empty = make_agent(pipeline). For embedding and tests (an agent

@@ -17,6 +17,7 @@
 #include <beyond/render/ray_scene.hpp>
 #include <beyond/render/sensors.hpp>
 #include <beyond/scene/categories.hpp>
+#include <beyond/scene/name_patterns.hpp>
 #include <beyond/task/objectnav_task.hpp>
 
 #include <fstream>
@@ -109,6 +110,9 @@ struct EvalContext {
   TaskConfig config;  ///< TaskConfig::objectnav() or ::pointnav()
   Camera camera;      ///< of options.sensor
   CategoryTable table = CategoryTable::thesis_default();
+  /// Made from options.scene_load.name_patterns (NamePatternTable::user_then_builtin): throws
+  /// InputError for a bad file, so a context is made before anything is written.
+  NamePatternTable patterns;
 };
 
 /// The scene-wide, read-only state all workers of one scene share.

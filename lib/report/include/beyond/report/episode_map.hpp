@@ -4,6 +4,7 @@
 /// and its heading, the agent's path coloured by time and the shortest path.
 #include <beyond/core/io.hpp>
 #include <beyond/nav/agent.hpp>
+#include <beyond/scene/io.hpp>
 
 #include <string>
 #include <vector>
@@ -12,15 +13,16 @@ namespace beyond {
 
 /// One map to draw.
 struct EpisodeMapRequest {
-  fs::path scene_file;      ///< the scene (.glb/.json/...) as load_scene reads it
-  fs::path episodes;        ///< the episode dataset file (or folder) that holds the episode
-  std::string scene_id;     ///< the episode's scene_id, as in the dataset
-  std::string episode_id;   ///< the episode's id
-  ordered_json trajectory;  ///< {"positions": [[x,y,z],...], "yaws": [...], "actions": [...]}
-  AgentSpec agent;          ///< the body the navmesh is built for
-  fs::path cache_dir;       ///< navmesh cache folder; empty = build without a cache
-  std::string title;        ///< text drawn at the top (e.g. "oracle set0 ep 12: success")
-  fs::path out_png;         ///< where the PNG goes (written atomically)
+  fs::path scene_file;         ///< the scene (.glb/.json/...) as load_scene reads it
+  fs::path episodes;           ///< the episode dataset file (or folder) that holds the episode
+  std::string scene_id;        ///< the episode's scene_id, as in the dataset
+  std::string episode_id;      ///< the episode's id
+  ordered_json trajectory;     ///< {"positions": [[x,y,z],...], "yaws": [...], "actions": [...]}
+  AgentSpec agent;             ///< the body the navmesh is built for
+  SceneLoadChoice scene_load;  ///< the run's --doors and --name-patterns
+  fs::path cache_dir;          ///< navmesh cache folder; empty = build without a cache
+  std::string title;           ///< text drawn at the top (e.g. "oracle set0 ep 12: success")
+  fs::path out_png;            ///< where the PNG goes (written atomically)
 };
 
 /// An RGB colour of the map (OpenCV stores pixels as B, G, R).

@@ -38,6 +38,26 @@ struct LoadOptions {
 /// Loads a scene from a mesh file or a Replica-layout folder. Throws InputError on bad input.
 Scene load_scene(const fs::path& path, const LoadOptions& options = {});
 
+/// How a run (gen-episodes, eval) loads the meshes that have no sidecar: `--doors` and
+/// `--name-patterns`. A run evaluates the scenes its episodes were generated on only when both
+/// commands are given the same choice.
+struct SceneLoadChoice {
+  DoorMode doors = DoorMode::Open;
+  /// A beyond-name-patterns/1 file, tried before the built-in table; empty: the built-in table.
+  fs::path name_patterns;
+  /// Null for the defaults, so that what was written before these options existed (run
+  /// fingerprints, summary.json) is unchanged; else the door mode, the file (absolute) and an
+  /// FNV-1a hash of its bytes (an edited table is another choice).
+  json to_json() const;
+  /// What to_json wrote (null: the defaults); errors name `source` and the field.
+  static SceneLoadChoice from_json(const json& j, const std::string& source);
+};
+
+/// load_scene for a run: `choice`'s doors and `patterns`, the table made once per run from
+/// choice.name_patterns (NamePatternTable::user_then_builtin).
+Scene load_scene(const fs::path& path, const SceneLoadChoice& choice,
+                 const NamePatternTable& patterns);
+
 /// Loads only the geometry through assimp (all meshes flattened, world transforms applied,
 /// triangulated). Object ids are left at 0. triangle_name_index receives, per triangle, the index
 /// into `names` of the assimp mesh (or, for an unnamed mesh, node) name it came from;

@@ -74,6 +74,9 @@ class NamePatternTable {
 
   /// This table's rules, then `fallback`'s: the user's rules win over the built-in ones.
   NamePatternTable then(const NamePatternTable& fallback) const;
+  /// The table of a run given `--name-patterns FILE`: FILE's rules, then the built-in ones; the
+  /// built-in table alone when `file` is empty.
+  static NamePatternTable user_then_builtin(const fs::path& file);
 
   NameMatch classify(const std::string& node_name) const;
   size_t size() const { return rules_.size(); }
