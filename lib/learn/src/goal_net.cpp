@@ -3,6 +3,7 @@
 
 #include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
+#include <beyond/core/json_util.hpp>
 #include <beyond/mapping/semantic_map.hpp>
 
 #include <omp.h>
@@ -19,14 +20,6 @@ torch::nn::AnyModule make_norm(const std::string& kind, int c) {
   int groups = std::min(8, c);
   while (c % groups != 0) --groups;
   return torch::nn::AnyModule(torch::nn::GroupNorm(groups, c));
-}
-
-/// The card's string field KEY, or "" when it is absent; any other type is bad input.
-std::string card_string(const json& card, const fs::path& card_path, const char* key) {
-  const auto it = card.find(key);
-  if (it == card.end()) return {};
-  if (!it->is_string()) throw InputError(card_path.string(), key, "must be a string");
-  return it->get<std::string>();
 }
 
 }  // namespace
@@ -192,11 +185,12 @@ json read_model_card(const fs::path& model_dir, const std::string& kind) {
                      "no model card (a model directory holds card.json "
                      "and model.pt)");
   const json card = read_json(card_path);
-  if (!card.is_object() || card_string(card, card_path, "kind") != kind)
+  const JsonField fields(card, card_path.string());
+  if (!card.is_object() || fields.get_or<std::string>("kind", "") != kind)
     throw InputError(card_path.string(), "kind", "not a " + kind + " model card");
   if (!card.contains("config")) throw InputError(card_path.string(), "config", "missing");
   if (!fs::is_regular_file(model)) throw InputError(model.string(), "", "missing model file");
-  const std::string want = card_string(card, card_path, "sha256");
+  const std::string want = fields.get_or<std::string>("sha256", "");
   const std::string got = sha256_file(model);
   if (want != got)
     throw InputError(card_path.string(), "sha256",

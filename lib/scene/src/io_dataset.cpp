@@ -243,21 +243,15 @@ SceneLoadChoice SceneLoadChoice::from_json(const json& j, const std::string& sou
   SceneLoadChoice c;
   if (j.is_null()) return c;
   if (!j.is_object()) throw InputError(source, "scene_load", "must be an object");
-  auto text = [&](const char* key) -> std::string {
-    const auto it = j.find(key);
-    if (it == j.end()) return {};
-    if (!it->is_string())
-      throw InputError(source, std::string("scene_load.") + key, "must be a string");
-    return it->get<std::string>();
-  };
-  if (const std::string doors = text("doors"); !doors.empty()) {
+  const JsonField fields(j, source, "scene_load");
+  if (const std::string doors = fields.get_or<std::string>("doors", ""); !doors.empty()) {
     try {
       c.doors = door_mode_from_string(doors, "doors");
     } catch (const UsageError& e) {
       throw InputError(source, "scene_load.doors", e.what());
     }
   }
-  c.name_patterns = text("name_patterns");
+  c.name_patterns = fields.get_or<std::string>("name_patterns", "");
   return c;
 }
 
