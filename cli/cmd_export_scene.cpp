@@ -26,8 +26,7 @@ struct Options {
 
 int run(const Options& o) {
   const SceneLoadChoice choice = o.load.choice();
-  const Scene scene =
-      load_scene(o.scene, choice, NamePatternTable::user_then_builtin(choice.name_patterns));
+  const Scene scene = load_scene(o.scene, choice);
   fs::path written;
   if (o.layout == "hm3d") {
     save_hm3d(scene, o.out);

@@ -41,8 +41,7 @@ int run(const Options& o) {
   const AgentSpec agent = agent_preset(body_preset(o));
   if (o.top < 0) throw UsageError("--top must be >= 0");
   const SceneLoadChoice choice = o.load.choice();
-  const Scene scene =
-      load_scene(o.scene, choice, NamePatternTable::user_then_builtin(choice.name_patterns));
+  const Scene scene = load_scene(o.scene, choice);
   const NavMeshSettings settings = agent.navmesh_settings();
   const auto t0 = std::chrono::steady_clock::now();
   const NavMesh nav = o.cache.empty() ? NavMesh::build(scene, settings)

@@ -2,6 +2,7 @@
 #include <beyond/core/io.hpp>
 #include <beyond/core/json_util.hpp>
 #include <beyond/core/rng.hpp>
+#include <beyond/core/text.hpp>
 
 #include <gtest/gtest.h>
 
@@ -68,6 +69,16 @@ TEST(Rng, DerivedSeedsDifferByLabel) {
   EXPECT_NE(derive_seed(1, "ep-1"), derive_seed(1, "ep-2"));
   EXPECT_NE(derive_seed(1, "ep-1"), derive_seed(2, "ep-1"));
   EXPECT_EQ(derive_seed(1, "ep-1"), derive_seed(1, "ep-1"));
+}
+
+// Run fingerprints, navmesh cache names and HM3D colours are written with it: a changed format
+// would orphan every cached navmesh and make --resume refuse finished runs.
+TEST(Text, HexDigitsKeepLeadingZerosAndCase) {
+  EXPECT_EQ(hex_digits(0), "0000000000000000");
+  EXPECT_EQ(hex_digits(0xcbf29ce484222325ULL), "cbf29ce484222325");
+  EXPECT_EQ(hex_digits(~0ULL), "ffffffffffffffff");
+  EXPECT_EQ(hex_digits(0x00a1b2, 6, true), "00A1B2");
+  EXPECT_EQ(hex_digits(0x1234567, 6, true), "234567");  // the low 6 digits only
 }
 
 TEST(Io, GzipRoundTripAndDeterministic) {

@@ -3,6 +3,7 @@
 #include <beyond/core/parallel.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/table.hpp>
+#include <beyond/core/text.hpp>
 #include <beyond/eval/runner.hpp>
 #include <beyond/eval/stages.hpp>
 #include <beyond/task/habitat_io.hpp>
@@ -13,7 +14,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <mutex>
 
 namespace beyond {
@@ -38,12 +38,6 @@ Shard parse_shard(const std::string& text) {
 }
 
 namespace {
-
-std::string hex64(uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -175,7 +169,7 @@ std::string dataset_hash(const fs::path& episodes) {
     h = fnv1a64(f.generic_string(), h);
     h = fnv1a64(read_file(base / f), h);
   }
-  return hex64(h);
+  return hex_digits(h);
 }
 
 json EvalSummary::to_json() const {

@@ -3,9 +3,9 @@
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/log.hpp>
+#include <beyond/core/text.hpp>
 
 #include <cctype>
-#include <cinttypes>
 #include <cstdio>
 #include <cstring>
 
@@ -80,12 +80,6 @@ class Reader {
   size_t pos_ = 0;
   std::string file_;
 };
-
-std::string hex16(uint64_t v) {
-  char s[17];
-  std::snprintf(s, sizeof(s), "%016" PRIx64, v);
-  return s;
-}
 
 std::string sanitize(const std::string& id) {
   std::string out;
@@ -231,8 +225,8 @@ NavMesh NavMesh::load(const fs::path& path) {
 
 fs::path NavMesh::cache_path(const Scene& scene, const NavMeshSettings& settings,
                              const fs::path& cache_dir) {
-  const uint64_t key = fnv1a64(hex16(scene_geometry_hash(scene)) + to_json(settings).dump());
-  return cache_dir / (sanitize(scene.id) + "-" + hex16(key) + ".navmesh");
+  const uint64_t key = fnv1a64(hex_digits(scene_geometry_hash(scene)) + to_json(settings).dump());
+  return cache_dir / (sanitize(scene.id) + "-" + hex_digits(key) + ".navmesh");
 }
 
 NavMesh NavMesh::build_cached(const Scene& scene, const NavMeshSettings& settings,

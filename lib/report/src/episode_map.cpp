@@ -508,8 +508,7 @@ std::vector<fs::path> draw_episode_maps(const std::vector<EpisodeMapRequest>& re
     if (!fs::exists(first.scene_file))
       throw InputError(first.scene_file.string(), "", "scene not found");
     LoadedScene ls;
-    ls.scene = load_scene(first.scene_file, first.scene_load,
-                          NamePatternTable::user_then_builtin(first.scene_load.name_patterns));
+    ls.scene = load_scene(first.scene_file, first.scene_load);
     const NavMeshSettings settings = first.agent.navmesh_settings();
     ls.nav = first.cache_dir.empty() ? NavMesh::build(ls.scene, settings)
                                      : NavMesh::build_cached(ls.scene, settings, first.cache_dir);

@@ -114,8 +114,7 @@ std::optional<json> scene_stats(const ReportOptions& o, const LoadedRuns& runs) 
       return std::nullopt;
     }
     try {
-      json j = to_json(compute_stats(
-          load_scene(path, load, NamePatternTable::user_then_builtin(load.name_patterns)), cats));
+      json j = to_json(compute_stats(load_scene(path, load), cats));
       j["scene"] = label;
       arr.push_back(j);
     } catch (const Error& e) {

@@ -12,7 +12,6 @@
 #include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <optional>
@@ -226,15 +225,16 @@ Scene load_scene(const fs::path& path, const SceneLoadChoice& choice,
   return load_scene(path, lo);
 }
 
+Scene load_scene(const fs::path& path, const SceneLoadChoice& choice) {
+  return load_scene(path, choice, NamePatternTable::user_then_builtin(choice.name_patterns));
+}
+
 json SceneLoadChoice::to_json() const {
   if (doors == DoorMode::Open && name_patterns.empty()) return nullptr;
   json j{{"doors", to_string(doors)}};
   if (!name_patterns.empty()) {
-    char hash[17];
-    std::snprintf(hash, sizeof hash, "%016llx",
-                  static_cast<unsigned long long>(fnv1a64(read_file(name_patterns))));
     j["name_patterns"] = fs::absolute(name_patterns).lexically_normal().string();
-    j["name_patterns_fnv1a"] = hash;
+    j["name_patterns_fnv1a"] = hex_digits(fnv1a64(read_file(name_patterns)));
   }
   return j;
 }

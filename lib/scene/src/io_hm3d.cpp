@@ -5,13 +5,13 @@
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
+#include <beyond/core/text.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -50,10 +50,9 @@ uint32_t colour_of(int id) {
   return static_cast<uint32_t>(id) & 0xffffffu;
 }
 
+/// A colour as a semantic.txt writes it: six upper-case hex digits.
 std::string hex(uint32_t rgb) {
-  char buf[16];  // 6 digits for a 24-bit colour; room for any uint32_t
-  std::snprintf(buf, sizeof buf, "%06X", rgb);
-  return buf;
+  return hex_digits(rgb, 6, true);
 }
 
 /// An integer in [lo, hi] that is all of `text`, or nothing.

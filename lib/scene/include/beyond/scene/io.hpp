@@ -57,6 +57,9 @@ struct SceneLoadChoice {
 /// choice.name_patterns (NamePatternTable::user_then_builtin).
 Scene load_scene(const fs::path& path, const SceneLoadChoice& choice,
                  const NamePatternTable& patterns);
+/// The same for one scene: the table is made here (a command that loads many scenes makes it
+/// once and passes it).
+Scene load_scene(const fs::path& path, const SceneLoadChoice& choice);
 
 /// Loads only the geometry through assimp (all meshes flattened, world transforms applied,
 /// triangulated). Object ids are left at 0. triangle_name_index receives, per triangle, the index
