@@ -49,13 +49,15 @@ int run(const Options& o) {
   g.seed = o.seed;
   g.threads = o.threads;
   g.cache_dir = o.cache;
-  g.scene_load = o.load.choice();
+  g.scene_load = o.load.choice_for(o.scenes);
   if (!o.categories.empty()) g.categories = CategoryTable::from_json_file(o.categories);
   fs::path scenes_dir = fs::absolute(o.scenes).lexically_normal();
   if (scenes_dir.filename().empty()) scenes_dir = scenes_dir.parent_path();
   std::error_code ec;
   g.scene_prefix = fs::is_directory(scenes_dir, ec) ? scenes_dir.filename().string()
                                                     : scenes_dir.parent_path().filename().string();
+  // A dataset config's stages lie in folders below it; their ids keep those folders, as Habitat's.
+  if (SceneDatasetConfig::is_config_file(scenes_dir)) g.scene_base = scenes_dir.parent_path();
   if (o.method == "detour")
     g.method = DistanceMethod::kDetourPerQuery;
   else if (o.method != "exact")

@@ -93,16 +93,12 @@ int run(const Options& o) {
   std::vector<ComplexityResult> nav;
   const std::string body = body_preset(o);
   const AgentSpec agent = agent_preset(body);
-  const SceneLoadChoice choice = o.load.choice();
+  const SceneLoadChoice choice = o.load.choice_for(o.scenes);
   const NamePatternTable patterns = NamePatternTable::user_then_builtin(choice.name_patterns);
   std::vector<std::pair<std::string, std::vector<NamedElement>>> explained;
   for (const auto& path : list_scenes(o.scenes)) {
-    LoadOptions lo;
-    lo.name_patterns = &patterns;
-    lo.doors = choice.doors;
     std::vector<NamedElement> elements;
-    lo.named_elements = &elements;
-    const Scene scene = load_scene(path, lo);
+    const Scene scene = load_scene(path, choice, patterns, &elements);
     if (o.explain) {
       explained.emplace_back(scene.id, std::move(elements));
       continue;
@@ -148,6 +144,14 @@ int run(const Options& o) {
       t.add_row(row);
     }
     text = t.markdown();
+    // Scenes without room outlines (real buildings, scans): the storeys found in the geometry.
+    for (const SceneStats& s : all)
+      for (size_t k = 0; k < s.storeys.size(); ++k) {
+        const SceneStats::Storey& st = s.storeys[k];
+        text += s.id + " storey " + std::to_string(k) +
+                (st.name.empty() ? "" : " (" + st.name + ")") + ": floor at " + fmt(st.y, 2) +
+                " m, indoor floor " + fmt(st.indoor_floor_area_m2, 1) + " m²\n";
+      }
   }
   if (o.out.empty())
     std::cout << text;

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <map>
 #include <sstream>
+#include <utility>
 
 using namespace beyond;
 
@@ -45,6 +46,15 @@ fs::path work() {
 }
 
 const std::string kDemoSpec = std::string(BEYOND_SOURCE_DIR) + "/episodes/specs/demo.json";
+
+/// A run folder's (episodes, successes), from its results.jsonl.
+std::pair<int, int> run_successes(const fs::path& run_dir) {
+  int n = 0, success = 0;
+  std::istringstream lines(read_file(run_dir / "results.jsonl"));
+  for (std::string line; std::getline(lines, line); ++n)
+    success += json::parse(line)["success"].get<double>() > 0.5 ? 1 : 0;
+  return {n, success};
+}
 
 }  // namespace
 
@@ -132,6 +142,13 @@ TEST(CliEpisodes, SceneStatsTakesARealIfcHousesObjectsFromItsNamesAndExplainsThe
   EXPECT_EQ(s["goal_counts"]["toilet"].get<int>(), 1);
   EXPECT_EQ(s["goal_counts"]["chair"].get<int>(), 2);  // the office chair and the armchair
   EXPECT_EQ(s["goal_counts"]["dining table"].get<int>(), 0);
+  // The storeys by the model's own names (its IfcBuildingStorey nodes), in both outputs.
+  EXPECT_EQ(s["storeys"][0]["name"], "0.Erdgeschoss");
+  EXPECT_EQ(s["storeys"][1]["name"], "1.Dachgeschoss");
+  const CliResult text = run("scene-stats --no-nav --scenes " + house);
+  ASSERT_EQ(text.rc, 0) << text.err;
+  EXPECT_NE(text.out.find("storey 1 (1.Dachgeschoss): floor at 2.6"), std::string::npos)
+      << text.out;
 
   const CliResult ex = run("scene-stats --explain --json --scenes " + house);
   ASSERT_EQ(ex.rc, 0) << ex.err;
@@ -220,12 +237,7 @@ TEST(CliEpisodes, ARealIfcHouseIsWalkableWithItsDoorsOpenAndTheOracleReachesEver
                            " --pipeline oracle --scenes-dir /usr/share/assimp/models --out " +
                            out.string() + " --seed 1");
   ASSERT_EQ(ev.rc, 0) << ev.err;
-  int n = 0, success = 0;
-  std::istringstream lines(read_file(out / "results.jsonl"));
-  for (std::string line; std::getline(lines, line);) {
-    ++n;
-    success += json::parse(line)["success"].get<double>() > 0.5 ? 1 : 0;
-  }
+  const auto [n, success] = run_successes(out);
   EXPECT_EQ(n, 48);
   EXPECT_GE(success, 0.95 * n);
 }
@@ -263,10 +275,7 @@ TEST(CliEpisodes, GenEpisodesAndEvalLoadScenesWithTheUsersDoorsAndNamePatterns) 
                              " --pipeline oracle --scenes-dir /usr/share/assimp/models --seed 1 " +
                              load_args + " --out " + out.string());
     EXPECT_EQ(ev.rc, 0) << ev.err;
-    int n = 0, success = 0;
-    std::istringstream lines(read_file(out / "results.jsonl"));
-    for (std::string line; std::getline(lines, line); ++n)
-      success += json::parse(line)["success"].get<double>() > 0.5 ? 1 : 0;
+    const auto [n, success] = run_successes(out);
     EXPECT_EQ(n, total);
     return success;
   };
@@ -300,6 +309,70 @@ TEST(CliEpisodes, GenEpisodesAndEvalLoadScenesWithTheUsersDoorsAndNamePatterns) 
   EXPECT_EQ(bad_eval.rc, 2);
   EXPECT_NE(bad_eval.err.find(none.string()), std::string::npos) << bad_eval.err;
   EXPECT_FALSE(fs::exists(run_dir / "manifest.json"));
+}
+
+// An HM3D-like tree found through Habitat's dataset config, the semantic files under names only
+// the config knows: scene-stats, gen-episodes and eval read it as habitat-sim would.
+TEST(CliEpisodes, ASceneDatasetConfigFindsTheStagesAndTheirSemanticFiles) {
+  const fs::path w = work() / "dataset_config";
+  ASSERT_EQ(run("gen-scenes --out " + (w / "gen").string() + " --count 1 --seed 3").rc, 0);
+  const std::string house = (w / "gen/house_00.glb").string();
+  const fs::path scene_dir = w / "hm3d/val/00001-house_00";
+  ASSERT_EQ(run("export-scene --scene " + house + " --layout hm3d --out " + scene_dir.string()).rc,
+            0);
+  fs::rename(scene_dir / "house_00.glb", scene_dir / "house_00.basis.glb");
+  fs::rename(scene_dir / "house_00.semantic.txt", scene_dir / "house_00.objects.txt");
+  fs::rename(scene_dir / "house_00.semantic.glb", scene_dir / "house_00.objects.glb");
+  const fs::path config = w / "hm3d/hm3d_annotated_basis.scene_dataset_config.json";
+  write_file_atomic(config, R"({"stages": {"paths": {".glb": ["*/*/*.basis.glb"]},
+    "default_attributes": {"semantic_asset": "%%CONFIG_NAME_AS_ASSET_FILENAME%%.objects.glb",
+      "semantic_descriptor_filename": "%%CONFIG_NAME_AS_ASSET_FILENAME%%.objects.txt"}}})");
+
+  auto goal_counts = [&](const std::string& args) {
+    const CliResult r = run("scene-stats --json --no-nav " + args);
+    EXPECT_EQ(r.rc, 0) << r.err;
+    return json::parse(r.out)["scenes"][0]["goal_counts"];
+  };
+  const json original = goal_counts("--scenes " + house);
+  EXPECT_EQ(goal_counts("--scenes " + config.string()), original);
+  const std::string glb = (scene_dir / "house_00.basis.glb").string();
+  EXPECT_NE(goal_counts("--scenes " + glb), original);  // alone, the mesh has no semantics
+  EXPECT_EQ(goal_counts("--scenes " + glb + " --scene-dataset-config " + config.string()),
+            original);
+
+  const fs::path eps = w / "eps";
+  const CliResult gen = run("-q gen-episodes --scenes " + config.string() + " --split val --spec " +
+                            kDemoSpec + " --per-class 2 --seed 1 --out " + eps.string());
+  ASSERT_EQ(gen.rc, 0) << gen.err;
+  const json d = read_json(eps / "set1/content/house_00.json.gz");
+  ASSERT_FALSE(d["episodes"].empty());
+  // Habitat's scene id: the path below the scenes folder, split and scene folders kept.
+  EXPECT_EQ(d["episodes"][0]["scene_id"], "hm3d/val/00001-house_00/house_00.basis.glb");
+  EXPECT_EQ(read_json(eps / "summary.json")["scene_load"]["dataset_config"],
+            fs::absolute(config).lexically_normal().string());
+  const size_t episodes = d["episodes"].size();
+
+  const fs::path out = w / "run";
+  const CliResult ev = run("-q eval --episodes " + (eps / "set1").string() +
+                           " --pipeline oracle --seed 1 --scenes-dir " + w.string() +
+                           " --scene-dataset-config " + config.string() + " --out " + out.string());
+  ASSERT_EQ(ev.rc, 0) << ev.err;
+  const auto [n, success] = run_successes(out);
+  EXPECT_EQ(n, static_cast<int>(episodes));
+  EXPECT_GE(success, n * 9 / 10);
+
+  // The split is the stage's first folder below the config; an unknown one names those there.
+  const CliResult bad =
+      run("-q gen-episodes --scenes " + config.string() + " --split test --spec " + kDemoSpec +
+          " --out " + (w / "eps_bad").string());
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("folders: val"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(w / "eps_bad"));
+  const CliResult two =
+      run("scene-stats --no-nav --scenes " + config.string() + " --scene-dataset-config " +
+          (w / "other.scene_dataset_config.json").string());
+  EXPECT_EQ(two.rc, 2);
+  EXPECT_EQ(std::count(two.err.begin(), two.err.end(), '\n'), 1) << two.err;
 }
 
 TEST(CliEpisodes, ExportSceneWritesLayoutsThatEveryCommandReadsBackAlike) {

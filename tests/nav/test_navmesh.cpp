@@ -500,6 +500,44 @@ TEST(NavMesh, RampAndStepsGiveACleanConnectedSurface) {
   expect_clean_walkable_mesh(nav);
 }
 
+// Two storeys, the upper slab (2.50 to 2.70 m) with an opening over a straight stair of solid
+// treads 0.25 m deep and 1.2 m wide. `gap_m` of open floor is left between the top tread and the
+// slab (FZK-Haus' spiral stair leaves 0.16 to 0.37 m: docs/real-buildings.md).
+Scene stair_scene(float rise, float gap_m) {
+  Scene s;
+  s.id = "stair";
+  add_floor(s, 0, 0, 7, 4);
+  const int treads = static_cast<int>(std::ceil(2.7f / rise)) - 1;
+  const float end = 1.f + 0.25f * static_cast<float>(treads);
+  for (int i = 0; i < treads; ++i) {
+    const float x = 1.f + 0.25f * static_cast<float>(i);
+    add_box(s, Vec3f(x, 0, 0.2f), Vec3f(x + 0.25f, rise * static_cast<float>(i + 1), 1.4f));
+  }
+  add_box(s, Vec3f(end + gap_m, 2.5f, 0), Vec3f(7, 2.7f, 4));     // the slab beyond the stair
+  add_box(s, Vec3f(0, 2.5f, 1.6f), Vec3f(end + gap_m, 2.7f, 4));  // and beside it
+  return s;
+}
+
+TEST(NavMesh, AStairTheBodyCanClimbJoinsTwoStoreysAndAGapAtItsTopDoesNot) {
+  const NavMeshSettings body = agent_preset("habitat-mp3d-2020").navmesh_settings();  // climb 0.2
+  const Vec3f below(3, 0, 3), above(6, 2.7f, 2);
+  auto expect_joined = [&](const Scene& s, bool joined) {
+    const NavMesh nav = NavMesh::build(s, body);
+    ASSERT_TRUE(nav.island_of(below) && nav.island_of(above));
+    EXPECT_EQ(*nav.island_of(below) == *nav.island_of(above), joined);
+    const PathResult p = nav.path(below, above);
+    EXPECT_EQ(p.ok(), joined) << to_string(p.status);
+    if (joined) {
+      EXPECT_GT(p.points.back().y(), 2.5f);  // on the upper storey (to a cell height, 0.2 m)
+      // Up 15 treads of 0.25 m: at least the stair's run and rise.
+      EXPECT_GT(p.length, std::hypot(3.75, 2.7));
+    }
+  };
+  expect_joined(stair_scene(0.177f, 0.f), true);    // FZK-Haus' rise, 15 treads
+  expect_joined(stair_scene(0.177f, 0.3f), false);  // no floor to step onto at the top
+  expect_joined(stair_scene(0.3f, 0.f), false);     // each step above the body's climb
+}
+
 TEST(WeldTriangleSoup, WeldsSplitsTJunctionsDropsDegeneratesAndWindsUp) {
   // Left: one triangle whose edge x = 0, z in [0, 2] meets two right triangles at (0, 0, 1).
   const Vec3f a(0, 0, 0), b(0, 0, 2), m(0, 0, 1), l(-1, 0, 1), r(1, 0, 1);

@@ -1,5 +1,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/io.hpp>
+#include <beyond/scene/dataset.hpp>
+#include <beyond/scene/dataset_config.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/mp3d.hpp>
@@ -767,4 +769,128 @@ TEST(Mp3dLayout, AGeneratedHouseRoundTripsItsObjectsCategoriesRoomsAndLevels) {
   write_text(dir / "house_mp.house", "ASCII 1.1\n   \n\t\nL 0 0 - 0 0 0 0 0 0 1 1 1\n");
   EXPECT_THROW(load_scene(dir / "house_mp.glb"), InputError);
   fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------- Habitat's scene dataset config
+
+/// The same objects (ids, categories, rooms) in the same order.
+bool same_objects(const Scene& got, const Scene& want) {
+  if (got.objects.size() != want.objects.size()) return false;
+  for (size_t i = 0; i < want.objects.size(); ++i) {
+    const SceneObject &g = got.objects[i], &w = want.objects[i];
+    if (g.id != w.id || g.category != w.category || g.room_id != w.room_id) return false;
+  }
+  return true;
+}
+
+// An HM3D-like tree: <root>/<split>/<number>-<scene>/<scene>.basis.glb with the semantic files
+// beside it, found through a dataset config as habitat-sim finds them.
+TEST(SceneDatasetConfig, ListsItsStagesBySplitAndLoadsTheSemanticFilesItNames) {
+  const fs::path root = temp_dir("dataset_config");
+  const Scene a = generate_house("house_a", 3), b = generate_house("house_b", 4);
+  for (const auto& [scene, folder] : {std::pair{&a, root / "val" / "00001-house_a"},
+                                      std::pair{&b, root / "train" / "00002-house_b"}}) {
+    save_hm3d(*scene, folder);
+    fs::rename(folder / (scene->id + ".glb"), folder / (scene->id + ".basis.glb"));
+  }
+  const fs::path config = root / "hm3d_annotated_basis.scene_dataset_config.json";
+  write_text(config, R"({"stages": {"paths": {".glb": ["*/*/*.basis.glb"]},
+    "default_attributes": {"semantic_asset": "%%CONFIG_NAME_AS_ASSET_FILENAME%%.semantic.glb",
+      "semantic_descriptor_filename": "%%CONFIG_NAME_AS_ASSET_FILENAME%%.semantic.txt",
+      "has_semantic_textures": false}}, "objects": {}, "light_setups": {}})");
+  const fs::path glb_a = root / "val/00001-house_a/house_a.basis.glb";
+  const fs::path glb_b = root / "train/00002-house_b/house_b.basis.glb";
+  EXPECT_EQ(list_scenes(config), (std::vector<fs::path>{glb_b, glb_a}));  // sorted by path
+  EXPECT_EQ(list_scenes_in_split(config, "val"), std::vector<fs::path>{glb_a});
+  EXPECT_EQ(list_scenes_in_split(config, "all").size(), 2u);
+  try {
+    list_scenes_in_split(config, "test");
+    ADD_FAILURE() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("folders: train, val"), std::string::npos) << e.what();
+  }
+  const SceneDatasetConfig cfg = SceneDatasetConfig::read(config);
+  const StageAssets st = cfg.assets_for(glb_a);
+  EXPECT_EQ(st.semantic_descriptor, glb_a.parent_path() / "house_a.semantic.txt");
+  EXPECT_EQ(st.semantic_asset, glb_a.parent_path() / "house_a.semantic.glb");
+  EXPECT_FALSE(st.has_semantic_textures);
+
+  // Semantic files under names only the config knows: without it the mesh is read alone (its
+  // objects from node names: none here), with it the objects come back.
+  const fs::path dir_a = glb_a.parent_path();
+  fs::rename(dir_a / "house_a.semantic.txt", dir_a / "objects-house_a.txt");
+  fs::rename(dir_a / "house_a.semantic.glb", dir_a / "objects-house_a.glb");
+  write_text(config, R"({"stages": {"paths": {".glb": ["val/*/*.basis.glb"]},
+    "default_attributes": {"semantic_asset": "objects-%%CONFIG_NAME_AS_ASSET_FILENAME%%.glb",
+      "semantic_descriptor_filename": "objects-%%CONFIG_NAME_AS_ASSET_FILENAME%%.txt"}}})");
+  EXPECT_EQ(list_scenes(config), std::vector<fs::path>{glb_a});
+  EXPECT_FALSE(same_objects(load_scene(glb_a), a));
+  SceneLoadChoice choice;
+  choice.dataset_config = config;
+  const Scene back = load_scene(glb_a, choice);
+  EXPECT_EQ(back.id, "house_a");
+  EXPECT_TRUE(same_objects(back, a));
+  // The choice is recorded (a run's fingerprint), and an edited config is another choice.
+  const json rec = choice.to_json();
+  EXPECT_EQ(rec["dataset_config"], fs::absolute(config).lexically_normal().string());
+  EXPECT_EQ(SceneLoadChoice::from_json(rec, "summary.json").dataset_config,
+            fs::absolute(config).lexically_normal());
+  write_text(config, read_file(config) + "\n");
+  EXPECT_NE(choice.to_json(), rec);
+
+  // A descriptor the config names whose semantic mesh is missing: one line naming both.
+  fs::remove(dir_a / "objects-house_a.glb");
+  expect_input_error([&] { load_scene(glb_a, choice); }, dir_a / "objects-house_a.txt",
+                     "objects-house_a.glb");
+  fs::remove_all(root);
+}
+
+// MP3D's layout through stage config files (a ".json" stage path): each names its render asset
+// relative to itself, and its own semantic files over the defaults.
+TEST(SceneDatasetConfig, StageConfigFilesNameTheirOwnAssets) {
+  const fs::path root = temp_dir("dataset_config_mp3d");
+  const Scene house = generate_house("house_mp", 5);
+  save_mp3d(house, root / "scans");
+  fs::rename(root / "scans/house_mp.house", root / "scans/annotations.house");
+  write_text(root / "stages/house_mp.stage_config.json",
+             R"({"render_asset": "../scans/house_mp.glb",
+                 "semantic_descriptor_filename": "../scans/annotations.house"})");
+  const fs::path config = root / "mp3d.scene_dataset_config.json";
+  write_text(config, R"({"stages": {"paths": {".json": ["stages/*.stage_config.json"]},
+    "default_attributes": {"semantic_asset": "%%CONFIG_NAME_AS_ASSET_FILENAME%%_semantic.ply",
+      "semantic_descriptor_filename": "%%CONFIG_NAME_AS_ASSET_FILENAME%%.house"}}})");
+  const fs::path glb = root / "scans/house_mp.glb";
+  EXPECT_EQ(list_scenes(config), std::vector<fs::path>{glb});
+  SceneLoadChoice choice;
+  choice.dataset_config = config;
+  const Scene back = load_scene(glb, choice);
+  EXPECT_EQ(back.triangle_object, house.triangle_object);
+  EXPECT_EQ(back.rooms.size(), house.rooms.size());
+  EXPECT_TRUE(same_objects(back, house));
+  // Without the config the house file is not where MP3D's naming looks.
+  EXPECT_FALSE(same_objects(load_scene(glb), house));
+  fs::remove_all(root);
+}
+
+TEST(SceneDatasetConfig, BadConfigsAreOneLineInputErrorsNamingTheFile) {
+  const fs::path root = temp_dir("dataset_config_bad");
+  const fs::path config = root / "x.scene_dataset_config.json";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"[1, 2]", "must be a JSON object"},
+      {R"({"objects": {}})", "has no \"stages\""},
+      {R"({"stages": {"paths": {".glb": "*.glb"}}})", "must be a list"},
+      {R"({"stages": {"paths": {".glb": ["*.glb"]}}})", "matches no stage file"},
+      {R"({"stages": {"paths": {".glb": [7]}}})", "stages.paths..glb[0]"},
+      {R"({"stages": {"paths": {}, "default_attributes": {"semantic_asset": 3}}})",
+       "semantic_asset"},
+      {"{\"stages\": ", ""},
+  };
+  for (const auto& [text, needle] : cases) {
+    write_text(config, text);
+    expect_input_error([&] { list_scenes(config); }, config, needle);
+  }
+  write_text(root / "s.stage_config.json", R"({"semantic_asset": "a.glb"})");
+  write_text(config, R"({"stages": {"paths": {".json": ["*.stage_config.json"]}}})");
+  expect_input_error([&] { list_scenes(config); }, root / "s.stage_config.json", "render_asset");
+  fs::remove_all(root);
 }

@@ -121,14 +121,26 @@ TEST(IndoorFloor, FzkHausStoreysAgainstTheModelsOwnRoomAreas) {
   const SceneStats st = compute_stats(s, CategoryTable::thesis_default());
   ASSERT_EQ(st.storeys.size(), 2u);
   EXPECT_EQ(st.floors, 2);
-  EXPECT_NEAR(st.storeys[0].first, 0.0, 0.1);
-  EXPECT_NEAR(st.storeys[1].first, 2.7, 0.1);
+  EXPECT_NEAR(st.storeys[0].y, 0.0, 0.1);
+  EXPECT_NEAR(st.storeys[1].y, 2.7, 0.1);
   // The ground floor's rooms are bounded by their walls: within 10 % of them.
-  EXPECT_NEAR(st.storeys[0].second, 101.39, 10.1);
+  EXPECT_NEAR(st.storeys[0].indoor_floor_area_m2, 101.39, 10.1);
   // The attic's one IfcSpace reaches under its four outer walls (21 m2 of slab lie under them),
   // so the floor not under a wall is less than the model's figure, and more than the slab top
   // (112.8 m2) less twice those walls.
-  EXPECT_LT(st.storeys[1].second, 107.16);
-  EXPECT_GT(st.storeys[1].second, 112.8 - 2 * 21.3);
-  EXPECT_NEAR(st.floor_area_m2, st.storeys[0].second + st.storeys[1].second, 1e-9);
+  EXPECT_LT(st.storeys[1].indoor_floor_area_m2, 107.16);
+  EXPECT_GT(st.storeys[1].indoor_floor_area_m2, 112.8 - 2 * 21.3);
+  EXPECT_NEAR(st.floor_area_m2,
+              st.storeys[0].indoor_floor_area_m2 + st.storeys[1].indoor_floor_area_m2, 1e-9);
+
+  // The model's own storeys (its IfcBuildingStorey nodes) name them: each one's floor is the top
+  // of its slab (Bodenplatte; Slab-033, the attic floor, 2.50 to 2.70 m), not its pitched roofs.
+  ASSERT_EQ(s.floors.size(), 2u);
+  EXPECT_EQ(s.floors[0].name, "0.Erdgeschoss");
+  EXPECT_EQ(s.floors[1].name, "1.Dachgeschoss");
+  EXPECT_NEAR(s.floors[0].y, st.storeys[0].y, 0.05);
+  EXPECT_NEAR(s.floors[1].y, 2.70, 0.01);
+  EXPECT_EQ(st.storeys[0].name, "0.Erdgeschoss");
+  EXPECT_EQ(st.storeys[1].name, "1.Dachgeschoss");
+  EXPECT_EQ(to_json(st)["storeys"][1]["name"], "1.Dachgeschoss");
 }

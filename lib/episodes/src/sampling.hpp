@@ -77,8 +77,10 @@ inline GenScene load_gen_scene(const fs::path& path, const AgentSpec& agent,
                                GenerationSummary& summary) {
   Scene scene = load_scene(path, opt.scene_load, patterns);
   summary.scenes.push_back(scene.id);
-  std::string id = opt.scene_prefix.empty() ? path.filename().string()
-                                            : opt.scene_prefix + "/" + path.filename().string();
+  const std::string name = opt.scene_base.empty()
+                               ? path.filename().string()
+                               : path.lexically_relative(opt.scene_base).generic_string();
+  std::string id = opt.scene_prefix.empty() ? name : opt.scene_prefix + "/" + name;
   const auto t0 = std::chrono::steady_clock::now();
   NavMesh navmesh = opt.cache_dir.empty()
                         ? NavMesh::build(scene, agent.navmesh_settings())

@@ -4,14 +4,18 @@
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/json_util.hpp>
+#include <beyond/core/log.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/core/text.hpp>
+#include <beyond/scene/dataset_config.hpp>
 #include <beyond/scene/hm3d.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/mp3d.hpp>
 #include <beyond/scene/name_patterns.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
@@ -55,6 +59,93 @@ std::string replica_scene_id(const fs::path& folder) {
   if (p.filename().empty()) p = p.parent_path();
   if (p.filename() == "habitat" && p.has_parent_path()) p = p.parent_path();
   return p.filename().string();
+}
+
+/// An MP3D or HM3D scene for a .glb without our sidecar: the semantic files `stage` names, else
+/// <scan>.house + <scan>_semantic.ply, else <scene>.semantic.txt + <scene>.semantic.glb beside
+/// it. Nothing (the mesh is read alone) when there is no descriptor, or one of a kind not read
+/// (Gibson's .scn).
+std::optional<Scene> load_habitat_layout(const fs::path& glb, const StageAssets* stage) {
+  if (stage && !stage->semantic_descriptor.empty()) {
+    const fs::path& d = stage->semantic_descriptor;
+    if (!is_file(d)) return std::nullopt;  // habitat-sim, too, goes on without semantics
+    const std::string ext = lower_ascii(d.extension().string());
+    if (ext == ".house")
+      return load_mp3d(glb,
+                       stage->semantic_asset.empty()
+                           ? glb.parent_path() / (glb.stem().string() + "_semantic.ply")
+                           : stage->semantic_asset,
+                       d);
+    if (ext == ".txt")
+      return load_hm3d(
+          glb, stage->semantic_asset.empty() ? hm3d_semantic_mesh_for(glb) : stage->semantic_asset,
+          d);
+    log_warn(d.string() + ": semantic descriptors of this kind are not read; " +
+             glb.filename().string() + " is loaded without them");
+    return std::nullopt;
+  }
+  if (is_file(mp3d_house_for(glb))) return load_mp3d(glb);
+  if (is_file(hm3d_semantic_txt_for(glb))) return load_hm3d(glb);
+  return std::nullopt;
+}
+
+/// An IFC model's storeys (its IfcBuildingStorey nodes), bottom up: each one's floor is the 5 cm
+/// height band holding most of the up-facing area of its slabs (IfcSlab elements below it; of all
+/// its structure when it has none), at that band's area-weighted height. Empty without storey
+/// nodes, or when none has an up-facing surface.
+std::vector<Floor> ifc_storey_floors(const Scene& scene, const std::vector<std::string>& elements,
+                                     const std::vector<int32_t>& parents,
+                                     const std::vector<int32_t>& tri_elements,
+                                     const std::vector<NameKind>& kinds) {
+  constexpr float kBand = 0.05f;
+  std::vector<int> storey_of(elements.size(), -1);
+  std::vector<std::string> names;
+  for (size_t e = 0; e < elements.size(); ++e)
+    if (const NodeName n = parse_node_name(elements[e]); n.ifc_class == "IfcBuildingStorey") {
+      storey_of[e] = static_cast<int>(names.size());
+      names.push_back(n.element);
+    }
+  if (names.empty()) return {};
+  // Parents come before their children (assimp's depth-first order); walk up where they do not.
+  for (size_t e = 0; e < elements.size(); ++e)
+    for (int32_t k = parents[e]; storey_of[e] < 0 && k >= 0; k = parents[static_cast<size_t>(k)])
+      storey_of[e] = storey_of[static_cast<size_t>(k)];
+  // Per storey and band: (area, area * height), of slabs [0] and of any structure [1].
+  std::vector<std::array<std::map<int, std::pair<double, double>>, 2>> bands(names.size());
+  for (size_t t = 0; t < scene.triangles.size(); ++t) {
+    const int32_t e = tri_elements[t];
+    if (e < 0 || storey_of[static_cast<size_t>(e)] < 0) continue;
+    if (kinds[t] != NameKind::Structure && kinds[t] != NameKind::Unmatched) continue;
+    const auto& tri = scene.triangles[t];
+    const Vec3f& a = scene.positions[static_cast<size_t>(tri[0])];
+    const Vec3f n = (scene.positions[static_cast<size_t>(tri[1])] - a)
+                        .cross(scene.positions[static_cast<size_t>(tri[2])] - a);
+    const double area = 0.5 * static_cast<double>(n.norm());
+    if (area <= 0 || n.y() < 0.9f * n.norm()) continue;
+    const double y = (a.y() + scene.positions[static_cast<size_t>(tri[1])].y() +
+                      scene.positions[static_cast<size_t>(tri[2])].y()) /
+                     3.0;
+    const bool slab = parse_node_name(elements[static_cast<size_t>(e)]).ifc_class == "IfcSlab";
+    const int band = static_cast<int>(std::floor(y / kBand));
+    auto& s = bands[static_cast<size_t>(storey_of[static_cast<size_t>(e)])];
+    for (int k = slab ? 0 : 1; k < 2; ++k) {
+      s[static_cast<size_t>(k)][band].first += area;
+      s[static_cast<size_t>(k)][band].second += area * y;
+    }
+  }
+  std::vector<Floor> floors;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto& pick = bands[i][0].empty() ? bands[i][1] : bands[i][0];
+    if (pick.empty()) continue;
+    const auto best = std::max_element(pick.begin(), pick.end(), [](const auto& x, const auto& y) {
+      return x.second.first < y.second.first;
+    });
+    floors.push_back({0, static_cast<float>(best->second.second / best->second.first), names[i]});
+  }
+  std::stable_sort(floors.begin(), floors.end(),
+                   [](const Floor& x, const Floor& y) { return x.y < y.y; });
+  for (size_t i = 0; i < floors.size(); ++i) floors[i].index = static_cast<int>(i);
+  return floors;
 }
 
 Scene load_replica(const fs::path& folder) {
@@ -162,16 +253,14 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
     return load_replica(folder);
   }
   // Habitat's layouts: a .glb without our sidecar, with an MP3D house file or an HM3D semantic
-  // text beside it.
+  // text beside it, or the files a dataset config names for it.
   if (lower_ascii(path.extension().string()) == ".glb" && !is_file(sidecar_path_for(path))) {
-    const bool mp3d = is_file(mp3d_house_for(path));
-    const fs::path descriptor = mp3d ? mp3d_house_for(path) : hm3d_semantic_txt_for(path);
-    if (mp3d || is_file(descriptor)) {
-      Scene scene = mp3d ? load_mp3d(path) : load_hm3d(path);
-      scene.validate(path.string());
-      if (options.require_semantics && scene.objects.empty())
-        throw InputError(descriptor.string(), "", "lists no objects");
-      return scene;
+    std::optional<Scene> habitat = load_habitat_layout(path, options.stage);
+    if (habitat) {
+      habitat->validate(path.string());
+      if (options.require_semantics && habitat->objects.empty())
+        throw InputError(path.string(), "", "its semantic descriptor lists no objects");
+      return std::move(*habitat);
     }
   }
   std::vector<std::string> names, elements;
@@ -196,6 +285,7 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
             for (int k = 0; k < 3; ++k)
               door_boxes[tri_elements[t]].extend(
                   scene.positions[static_cast<size_t>(scene.triangles[t][k])]);
+      scene.floors = ifc_storey_floors(scene, elements, element_parents, tri_elements, kinds);
       std::vector<char> drop(kinds.size());
       for (size_t t = 0; t < kinds.size(); ++t)
         drop[t] = (options.drop_ignored && kinds[t] == NameKind::Ignore) ||
@@ -218,10 +308,16 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
 }
 
 Scene load_scene(const fs::path& path, const SceneLoadChoice& choice,
-                 const NamePatternTable& patterns) {
+                 const NamePatternTable& patterns, std::vector<NamedElement>* named_elements) {
   LoadOptions lo;
   lo.doors = choice.doors;
   lo.name_patterns = &patterns;
+  lo.named_elements = named_elements;
+  StageAssets stage;
+  if (!choice.dataset_config.empty()) {
+    stage = SceneDatasetConfig::read(choice.dataset_config).assets_for(path);
+    lo.stage = &stage;
+  }
   return load_scene(path, lo);
 }
 
@@ -230,12 +326,15 @@ Scene load_scene(const fs::path& path, const SceneLoadChoice& choice) {
 }
 
 json SceneLoadChoice::to_json() const {
-  if (doors == DoorMode::Open && name_patterns.empty()) return nullptr;
+  if (doors == DoorMode::Open && name_patterns.empty() && dataset_config.empty()) return nullptr;
   json j{{"doors", to_string(doors)}};
-  if (!name_patterns.empty()) {
-    j["name_patterns"] = fs::absolute(name_patterns).lexically_normal().string();
-    j["name_patterns_fnv1a"] = hex_digits(fnv1a64(read_file(name_patterns)));
-  }
+  auto file = [&j](const char* key, const fs::path& p) {
+    if (p.empty()) return;
+    j[key] = fs::absolute(p).lexically_normal().string();
+    j[std::string(key) + "_fnv1a"] = hex_digits(fnv1a64(read_file(p)));
+  };
+  file("name_patterns", name_patterns);
+  file("dataset_config", dataset_config);
   return j;
 }
 
@@ -252,6 +351,7 @@ SceneLoadChoice SceneLoadChoice::from_json(const json& j, const std::string& sou
     }
   }
   c.name_patterns = fields.get_or<std::string>("name_patterns", "");
+  c.dataset_config = fields.get_or<std::string>("dataset_config", "");
   return c;
 }
 
@@ -276,6 +376,8 @@ DoorMode door_mode_from_string(const std::string& text, const std::string& optio
 std::vector<fs::path> list_scenes(const fs::path& dataset_dir) {
   std::error_code ec;
   if (!fs::exists(dataset_dir, ec)) throw InputError(dataset_dir.string(), "", "not found");
+  if (SceneDatasetConfig::is_config_file(dataset_dir))
+    return SceneDatasetConfig::read(dataset_dir).stage_files();
   if (!is_dir(dataset_dir)) return {dataset_dir};  // a single scene file
   const fs::path manifest = dataset_dir / "manifest.json";
   if (is_file(manifest)) return scenes_from_manifest(dataset_dir, manifest);

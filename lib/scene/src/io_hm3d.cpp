@@ -121,9 +121,15 @@ fs::path hm3d_semantic_txt_for(const fs::path& glb) {
   return glb.parent_path() / (hm3d_base(glb) + ".semantic.txt");
 }
 
+fs::path hm3d_semantic_mesh_for(const fs::path& glb) {
+  return glb.parent_path() / (hm3d_base(glb) + ".semantic.glb");
+}
+
 Scene load_hm3d(const fs::path& glb) {
-  const fs::path txt = hm3d_semantic_txt_for(glb);
-  const fs::path mesh = glb.parent_path() / (hm3d_base(glb) + ".semantic.glb");
+  return load_hm3d(glb, hm3d_semantic_mesh_for(glb), hm3d_semantic_txt_for(glb));
+}
+
+Scene load_hm3d(const fs::path& glb, const fs::path& mesh, const fs::path& txt) {
   const std::map<uint32_t, io_detail::Hm3dObject> table = io_detail::read_hm3d_semantic_txt(txt);
   if (!fs::exists(mesh)) throw InputError(txt.string(), "", "has no " + mesh.filename().string());
   Scene scene = load_mesh_assimp(mesh);

@@ -180,8 +180,11 @@ fs::path mp3d_house_for(const fs::path& glb) {
 }
 
 Scene load_mp3d(const fs::path& glb) {
-  const fs::path house_path = mp3d_house_for(glb);
-  const fs::path ply_path = glb.parent_path() / (glb.stem().string() + "_semantic.ply");
+  return load_mp3d(glb, glb.parent_path() / (glb.stem().string() + "_semantic.ply"),
+                   mp3d_house_for(glb));
+}
+
+Scene load_mp3d(const fs::path& glb, const fs::path& ply_path, const fs::path& house_path) {
   const io_detail::Mp3dHouse h = io_detail::read_mp3d_house(house_path);
   if (!fs::exists(ply_path))
     throw InputError(house_path.string(), "", "has no " + ply_path.filename().string());

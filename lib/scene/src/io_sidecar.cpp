@@ -53,6 +53,7 @@ std::vector<Floor> read_floors(const JsonField& root) {
     Floor fl;
     fl.index = f.get_or<int>("index", static_cast<int>(floors.size()));
     fl.y = as_float(f["y"]);
+    fl.name = f.get_or<std::string>("name", "");
     floors.push_back(fl);
   }
   return floors;
@@ -254,8 +255,11 @@ std::string encode_sidecar(const Scene& scene, const std::vector<MeshObject>& me
   j["scene_id"] = scene.id;
   j["up"] = "y";
   j["floors"] = ordered_json::array();
-  for (const auto& f : scene.floors)
-    j["floors"].push_back({{"index", f.index}, {"y", float_for_json(f.y)}});
+  for (const auto& f : scene.floors) {
+    ordered_json fj = {{"index", f.index}, {"y", float_for_json(f.y)}};
+    if (!f.name.empty()) fj["name"] = f.name;  // what files had before names stays byte-equal
+    j["floors"].push_back(fj);
+  }
   j["rooms"] = ordered_json::array();
   for (const auto& r : scene.rooms) {
     ordered_json fp = ordered_json::array();

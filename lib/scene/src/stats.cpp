@@ -69,8 +69,16 @@ SceneStats compute_stats(const Scene& scene, const CategoryTable& categories) {
     // leaves out terrain, roof tops and the floor under walls.
     const IndoorFloor indoor = indoor_floor(scene);
     s.floor_area_m2 = indoor.area_m2;
-    for (const StoreyArea& st : indoor.storeys)
-      s.storeys.emplace_back(st.y, st.indoor_floor_area_m2);
+    for (const StoreyArea& st : indoor.storeys) {
+      SceneStats::Storey out{st.y, st.indoor_floor_area_m2, ""};
+      double nearest = 0.5;
+      for (const Floor& f : scene.floors)
+        if (!f.name.empty() && std::abs(f.y - st.y) <= nearest) {
+          nearest = std::abs(f.y - st.y);
+          out.name = f.name;
+        }
+      s.storeys.push_back(out);
+    }
     if (scene.floors.empty()) s.floors = std::max<int>(1, static_cast<int>(indoor.storeys.size()));
   }
   s.hull_volume_m3 = convex_hull_volume(scene.positions);
@@ -90,8 +98,11 @@ json to_json(const SceneStats& s) {
   json counts = json::object();
   for (const auto& [k, v] : s.goal_counts) counts[k] = v;
   json storeys = json::array();
-  for (const auto& [y, area] : s.storeys)
-    storeys.push_back({{"y", y}, {"indoor_floor_area_m2", area}});
+  for (const SceneStats::Storey& st : s.storeys) {
+    json j = {{"y", st.y}, {"indoor_floor_area_m2", st.indoor_floor_area_m2}};
+    if (!st.name.empty()) j["name"] = st.name;
+    storeys.push_back(j);
+  }
   return {{"scene", s.id},
           {"rooms", s.rooms},
           {"floors", s.floors},

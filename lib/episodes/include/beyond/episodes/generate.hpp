@@ -43,6 +43,9 @@ struct GenerateOptions {
   /// scene_id written into episodes is "<scene_prefix>/<mesh file name>" (Habitat stores paths
   /// relative to its scenes folder); empty = the mesh file name alone.
   std::string scene_prefix;
+  /// When set (a Habitat dataset config's folder), the mesh's path below it replaces its file
+  /// name in scene_id: "hm3d/val/00800-TEEsavR23oF/TEEsavR23oF.basis.glb".
+  fs::path scene_base;
   DistanceMethod method = DistanceMethod::kExactField;
   bool progress = true;        ///< progress line on stderr
   SceneLoadChoice scene_load;  ///< --doors, --name-patterns (eval must be given the same)

@@ -13,7 +13,11 @@ namespace beyond {
 /// region; the colours become a neutral grey (the render mesh's textures are not read); a colour
 /// the text does not list is an InputError naming the mesh, the triangle and the colour.
 fs::path hm3d_semantic_txt_for(const fs::path& glb);
+fs::path hm3d_semantic_mesh_for(const fs::path& glb);  ///< <scene>.semantic.glb beside `glb`
 Scene load_hm3d(const fs::path& glb);
+/// The same with the semantic mesh and text named (a dataset config's semantic_asset and
+/// semantic_descriptor_filename).
+Scene load_hm3d(const fs::path& glb, const fs::path& semantic_glb, const fs::path& txt);
 /// Writes <dir>/<id>.glb, <id>.semantic.glb and <id>.semantic.txt (each object coloured by its id;
 /// structure black, HM3D's object 0). Room footprints, floors and doors have no place in the
 /// layout and are not written.

@@ -9,6 +9,7 @@ namespace beyond {
 
 class NamePatternTable;
 struct NamedElement;
+struct StageAssets;
 
 /// What load_scene does with the door leaves a sidecar-less model's names identify (NameKind::Door;
 /// IFC models draw them closed): Open (the default) leaves them out, so that the openings are
@@ -33,6 +34,9 @@ struct LoadOptions {
   /// When set, receives what each named element was taken for (scene-stats --explain); left
   /// empty for a scene whose objects come from a sidecar or a Replica folder.
   std::vector<NamedElement>* named_elements = nullptr;
+  /// The semantic files a scene dataset config names for this mesh (dataset_config.hpp); null,
+  /// or an empty path in it: the layout's own naming (<scene>.semantic.txt, <scan>.house).
+  const StageAssets* stage = nullptr;
 };
 
 /// Loads a scene from a mesh file or a Replica-layout folder. Throws InputError on bad input.
@@ -45,18 +49,22 @@ struct SceneLoadChoice {
   DoorMode doors = DoorMode::Open;
   /// A beyond-name-patterns/1 file, tried before the built-in table; empty: the built-in table.
   fs::path name_patterns;
+  /// A Habitat *.scene_dataset_config.json naming each stage's semantic files; empty: none.
+  fs::path dataset_config;
   /// Null for the defaults, so that what was written before these options existed (run
-  /// fingerprints, summary.json) is unchanged; else the door mode, the file (absolute) and an
-  /// FNV-1a hash of its bytes (an edited table is another choice).
+  /// fingerprints, summary.json) is unchanged; else the door mode and each file given (absolute)
+  /// with an FNV-1a hash of its bytes (an edited table or config is another choice).
   json to_json() const;
   /// What to_json wrote (null: the defaults); errors name `source` and the field.
   static SceneLoadChoice from_json(const json& j, const std::string& source);
 };
 
-/// load_scene for a run: `choice`'s doors and `patterns`, the table made once per run from
-/// choice.name_patterns (NamePatternTable::user_then_builtin).
+/// load_scene for a run: `choice`'s doors, dataset config and `patterns`, the table made once per
+/// run from choice.name_patterns (NamePatternTable::user_then_builtin); named_elements as in
+/// LoadOptions.
 Scene load_scene(const fs::path& path, const SceneLoadChoice& choice,
-                 const NamePatternTable& patterns);
+                 const NamePatternTable& patterns,
+                 std::vector<NamedElement>* named_elements = nullptr);
 /// The same for one scene: the table is made here (a command that loads many scenes makes it
 /// once and passes it).
 Scene load_scene(const fs::path& path, const SceneLoadChoice& choice);

@@ -14,6 +14,9 @@ namespace beyond {
 /// the house does not have is an InputError naming the PLY, the face and the house file.
 fs::path mp3d_house_for(const fs::path& glb);
 Scene load_mp3d(const fs::path& glb);
+/// The same with the semantic PLY and house file named (a dataset config's semantic_asset and
+/// semantic_descriptor_filename).
+Scene load_mp3d(const fs::path& glb, const fs::path& semantic_ply, const fs::path& house);
 /// Writes <dir>/<id>.glb (Z-up, as MP3D's are), <id>_semantic.ply and <id>.house: objects, rooms
 /// and floors in their order (ids renumbered from 1 on reading), each category in both name
 /// fields with spaces as '#', room types as Matterport's labels (`z`, other room, for a type it

@@ -30,6 +30,7 @@ struct Room {
 struct Floor {
   int index = 0;
   float y = 0.f;
+  std::string name = {};  ///< the model's own name (an IfcBuildingStorey's); empty: none
 };
 
 /// A door opening between two rooms (or a room and outside, -1).

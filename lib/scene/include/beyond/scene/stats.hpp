@@ -22,7 +22,12 @@ struct SceneStats {
   int objects = 0;                         ///< all annotated objects
   int triangles = 0;
   /// Without rooms: the storeys indoor_floor() found, bottom up (empty for scenes with rooms).
-  std::vector<std::pair<double, double>> storeys;  ///< (floor height, indoor floor area m2)
+  struct Storey {
+    double y = 0;  ///< floor height (m)
+    double indoor_floor_area_m2 = 0;
+    std::string name;  ///< the scene's floor within 0.5 m of it by name (IfcBuildingStorey)
+  };
+  std::vector<Storey> storeys;
 };
 
 /// A storey found from the geometry: its floor height and its indoor floor area.
