@@ -1,6 +1,8 @@
 find_package(assimp REQUIRED)
 find_package(CGAL REQUIRED)
-beyond_module(scene DEPS beyond::core assimp::assimp)
+# OpenCV's image codecs decode the textures of HM3D's textured semantic meshes.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+beyond_module(scene DEPS beyond::core assimp::assimp ${OpenCV_LIBS})
 beyond_cgal(beyond_scene)
 
 # The built-in name-pattern table is data (data/name_patterns.json), compiled in as a string.

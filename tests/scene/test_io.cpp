@@ -9,8 +9,11 @@
 #include <beyond/scene/replica.hpp>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <unistd.h>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -893,4 +896,131 @@ TEST(SceneDatasetConfig, BadConfigsAreOneLineInputErrorsNamingTheFile) {
   write_text(config, R"({"stages": {"paths": {".json": ["*.stage_config.json"]}}})");
   expect_input_error([&] { list_scenes(config); }, root / "s.stage_config.json", "render_asset");
   fs::remove_all(root);
+}
+
+// ---------------------------------------------------------------- HM3D's textured semantic meshes
+
+/// A binary glTF of `quads` (two triangles each, every vertex at the quad's uv) with one material
+/// whose base-colour texture is the embedded PNG `png`.
+std::string textured_glb(const std::vector<std::array<Vec3f, 4>>& quads,
+                         const std::vector<Vec2f>& quad_uv, const std::vector<uchar>& png) {
+  std::string bin;
+  auto put = [&bin](const void* p, size_t n) { bin.append(static_cast<const char*>(p), n); };
+  auto align = [&bin] {
+    while (bin.size() % 4) bin.push_back('\0');
+  };
+  Vec3f lo = Vec3f::Constant(1e9f), hi = Vec3f::Constant(-1e9f);
+  for (const auto& q : quads)
+    for (const Vec3f& p : q) {
+      put(p.data(), 12);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  const size_t uv_at = bin.size();
+  for (size_t i = 0; i < quads.size(); ++i)
+    for (int k = 0; k < 4; ++k) put(quad_uv[i].data(), 8);
+  const size_t idx_at = bin.size();
+  for (uint32_t i = 0; i < quads.size(); ++i)
+    for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) {
+      const uint32_t v = 4 * i + k;
+      put(&v, 4);
+    }
+  const size_t img_at = bin.size();
+  put(png.data(), png.size());
+  const size_t img_end = bin.size();
+  align();
+  const size_t n = 4 * quads.size();
+  const json doc = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"mesh", 0}, {"name", "semantic"}}}},
+      {"meshes",
+       {{{"primitives",
+          {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}},
+            {"indices", 2},
+            {"material", 0}}}}}}},
+      {"materials", {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}}},
+      {"textures", {{{"source", 0}}}},
+      {"images", {{{"bufferView", 3}, {"mimeType", "image/png"}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", n},
+         {"type", "VEC3"},
+         {"min", {lo.x(), lo.y(), lo.z()}},
+         {"max", {hi.x(), hi.y(), hi.z()}}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", n}, {"type", "VEC2"}},
+        {{"bufferView", 2},
+         {"componentType", 5125},
+         {"count", 6 * quads.size()},
+         {"type", "SCALAR"}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", uv_at}},
+        {{"buffer", 0}, {"byteOffset", uv_at}, {"byteLength", idx_at - uv_at}},
+        {{"buffer", 0}, {"byteOffset", idx_at}, {"byteLength", img_at - idx_at}},
+        {{"buffer", 0}, {"byteOffset", img_at}, {"byteLength", img_end - img_at}}}},
+      {"buffers", {{{"byteLength", bin.size()}}}}};
+  std::string text = doc.dump();
+  while (text.size() % 4) text.push_back(' ');
+  std::string out;
+  auto u32 = [&out](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(0x46546C67);
+  u32(2);
+  u32(static_cast<uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  u32(static_cast<uint32_t>(text.size()));
+  u32(0x4E4F534A);
+  out += text;
+  u32(static_cast<uint32_t>(bin.size()));
+  u32(0x004E4942);
+  out += bin;
+  return out;
+}
+
+// HM3D-Semantics v0.2 draws each object's colour into the semantic mesh's texture
+// (habitat-sim's has_semantic_textures) instead of its vertex colours.
+TEST(Hm3dLayout, ObjectsDrawnInTheSemanticTextureAreReadFromTheTexelUnderEachTriangle) {
+  const fs::path dir = temp_dir("hm3d_texture");
+  // A 2 x 2 texture: the objects' colours top-left and bottom-right, two colours no object has
+  // elsewhere, so a texture read upside down or mirrored finds no object.
+  cv::Mat image(2, 2, CV_8UC3);
+  image.at<cv::Vec3b>(0, 0) = cv::Vec3b(0x3C, 0x2B, 0x1A);  // BGR of 1A2B3C
+  image.at<cv::Vec3b>(1, 1) = cv::Vec3b(0x6F, 0x5E, 0x4D);  // 4D5E6F
+  image.at<cv::Vec3b>(0, 1) = cv::Vec3b(0x77, 0x77, 0x77);
+  image.at<cv::Vec3b>(1, 0) = cv::Vec3b(0x88, 0x88, 0x88);
+  std::vector<uchar> png;
+  ASSERT_TRUE(cv::imencode(".png", image, png));
+  auto quad = [](float x) {
+    return std::array<Vec3f, 4>{Vec3f(x, 0, 0), Vec3f(x, 0, 1), Vec3f(x + 1, 0, 1),
+                                Vec3f(x + 1, 0, 0)};
+  };
+  // glTF uvs: origin top-left. The first quad on the top-left texel, the second bottom-right.
+  const std::string glb =
+      textured_glb({quad(0), quad(2)}, {Vec2f(0.25f, 0.25f), Vec2f(0.75f, 0.75f)}, png);
+  write_text(dir / "tex.semantic.glb", glb);
+  write_text(dir / "tex.basis.glb", glb);
+  const std::string header = "HM3D Semantic Annotations\n";
+  write_text(dir / "tex.semantic.txt", header + "1,1A2B3C,\"chair\",0\n2,4D5E6F,\"bed\",1\n");
+  const Scene s = load_scene(dir / "tex.basis.glb");
+  EXPECT_EQ(s.id, "tex");
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[0].category, "chair");
+  EXPECT_EQ(s.objects[1].category, "bed");
+  EXPECT_EQ(s.objects[1].room_id, 1);
+  EXPECT_EQ(s.triangle_object, (std::vector<int>{1, 1, 2, 2}));
+  expect_box(s.objects[1].box, Vec3f(2, 0, 0), Vec3f(3, 0, 1));
+
+  // A texel colour the text does not list: one line naming the mesh, the triangle and the colour.
+  write_text(dir / "tex.semantic.txt", header + "1,1A2B3C,\"chair\",0\n");
+  expect_input_error([&] { load_scene(dir / "tex.basis.glb"); }, dir / "tex.semantic.glb",
+                     "triangle 2: texture colour 4D5E6F is not in tex.semantic.txt");
+  // A texture that is no image: one line naming the mesh and the material.
+  std::string broken = glb;
+  const size_t at = broken.find("\x89PNG");
+  ASSERT_NE(at, std::string::npos);
+  broken.replace(at, 8, "notapng!");
+  write_text(dir / "tex.semantic.glb", broken);
+  expect_input_error([&] { load_scene(dir / "tex.basis.glb"); }, dir / "tex.semantic.glb",
+                     "material 0");
+  fs::remove_all(dir);
 }

@@ -2,6 +2,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/rng.hpp>
 #include <beyond/eval/stages.hpp>
+#include <beyond/scene/dataset_config.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/task/habitat_io.hpp>
 
@@ -134,7 +135,10 @@ EvalContext::EvalContext(const EvalOptions& o, EpisodeDataset::Task t,
       config(t == EpisodeDataset::Task::PointNav ? TaskConfig::pointnav()
                                                  : TaskConfig::objectnav()),
       camera(o.sensor),
-      patterns(NamePatternTable::user_then_builtin(o.scene_load.name_patterns)) {}
+      patterns(NamePatternTable::user_then_builtin(o.scene_load.name_patterns)) {
+  // A bad dataset config is an input error before anything is written (scenes load later).
+  if (!o.scene_load.dataset_config.empty()) SceneDatasetConfig::read(o.scene_load.dataset_config);
+}
 
 std::unique_ptr<EvalScene> load_eval_scene(SceneJob& job, const EpisodeDataset& dataset,
                                            const EvalContext& ctx) {

@@ -4,10 +4,17 @@
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/name_patterns.hpp>
 
+#include "io_internal.hpp"
+
+#include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
 #include <unordered_map>
 
 namespace beyond {
@@ -29,6 +36,7 @@ struct Walker {
   std::unordered_map<const aiNode*, int32_t> element_index;
   std::unordered_map<const aiNode*, const aiNode*> named_parent;  // owner -> its named ancestor
   std::vector<int32_t> tri_element;
+  std::vector<int32_t> tri_material;  ///< each triangle's aiScene material index
 
   int32_t element_of(const aiNode* owner) {
     const auto it = element_index.find(owner);
@@ -95,6 +103,7 @@ struct Walker {
                       base + static_cast<int>(face.mIndices[1]),
                       base + static_cast<int>(face.mIndices[2]));
       scene->triangles.push_back(tri);
+      tri_material.push_back(static_cast<int32_t>(m.mMaterialIndex));
       tri_name.push_back(ni);
       tri_element.push_back(ei);
       if (want_normals && !m.HasNormals()) {
@@ -122,6 +131,49 @@ struct Walker {
   }
 };
 
+/// Each material's base-colour (else diffuse) texture as 8-bit BGR, empty for a material
+/// without one: embedded (a glb's images) or a file beside the mesh.
+std::vector<cv::Mat> material_textures(const aiScene& ai, const fs::path& path) {
+  std::vector<cv::Mat> out(ai.mNumMaterials);
+  for (unsigned k = 0; k < ai.mNumMaterials; ++k) {
+    aiString name;
+    const aiMaterial& mat = *ai.mMaterials[k];
+    if (mat.GetTexture(aiTextureType_BASE_COLOR, 0, &name) != AI_SUCCESS &&
+        mat.GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS)
+      continue;
+    constexpr int kFlags = cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION;
+    cv::Mat image;
+    if (const aiTexture* t = ai.GetEmbeddedTexture(name.C_Str())) {
+      if (t->mHeight == 0) {  // compressed (PNG, JPEG): mWidth is its size in bytes
+        const cv::Mat bytes(1, static_cast<int>(t->mWidth), CV_8UC1, t->pcData);
+        image = cv::imdecode(bytes, kFlags);
+      } else {  // raw BGRA texels
+        const cv::Mat bgra(static_cast<int>(t->mHeight), static_cast<int>(t->mWidth), CV_8UC4,
+                           t->pcData);
+        image.create(bgra.rows, bgra.cols, CV_8UC3);
+        const int from_to[] = {0, 0, 1, 1, 2, 2};
+        cv::mixChannels(&bgra, 1, &image, 1, from_to, 3);
+      }
+    } else {
+      image = cv::imread((path.parent_path() / name.C_Str()).string(), kFlags);
+    }
+    if (image.empty())
+      throw InputError(path.string(), "material " + std::to_string(k),
+                       std::string("texture \"") + name.C_Str() + "\" cannot be read or decoded");
+    out[k] = image;
+  }
+  return out;
+}
+
+/// The texel at uv (assimp's convention: origin bottom-left), nearest, the texture repeated.
+uint32_t texel_rgb(const cv::Mat& bgr, const Vec2f& uv) {
+  const double u = uv.x() - std::floor(uv.x()), v = uv.y() - std::floor(uv.y());
+  const int x = std::min(bgr.cols - 1, static_cast<int>(u * bgr.cols));
+  const int y = std::min(bgr.rows - 1, static_cast<int>((1.0 - v) * bgr.rows));
+  const cv::Vec3b& p = bgr.at<cv::Vec3b>(y, x);
+  return (static_cast<uint32_t>(p[2]) << 16) | (static_cast<uint32_t>(p[1]) << 8) | p[0];
+}
+
 }  // namespace
 
 Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
@@ -129,6 +181,16 @@ Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
                        std::vector<std::string>* element_names,
                        std::vector<int32_t>* triangle_element,
                        std::vector<int32_t>* element_parent) {
+  return io_detail::load_assimp(path, names, triangle_name_index, element_names, triangle_element,
+                                element_parent, nullptr);
+}
+
+Scene io_detail::load_assimp(const fs::path& path, std::vector<std::string>* names,
+                             std::vector<int32_t>* triangle_name_index,
+                             std::vector<std::string>* element_names,
+                             std::vector<int32_t>* triangle_element,
+                             std::vector<int32_t>* element_parent,
+                             std::vector<int32_t>* triangle_texture_rgb) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), "", "file not found");
   if (fs::is_directory(path, ec)) throw InputError(path.string(), "", "is a folder, not a mesh");
@@ -174,6 +236,17 @@ Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
   if (element_names) *element_names = std::move(w.elements);
   if (triangle_element) *triangle_element = std::move(w.tri_element);
   if (element_parent) *element_parent = std::move(w.element_parent);
+  if (triangle_texture_rgb) {
+    const std::vector<cv::Mat> textures = material_textures(*ai, path);
+    triangle_texture_rgb->assign(scene.triangles.size(), -1);
+    for (size_t t = 0; t < scene.triangles.size(); ++t) {
+      const cv::Mat& tex = textures[static_cast<size_t>(w.tri_material[t])];
+      if (tex.empty() || scene.uvs.size() != scene.positions.size()) continue;
+      Vec2f c = Vec2f::Zero();
+      for (int k = 0; k < 3; ++k) c += scene.uvs[static_cast<size_t>(scene.triangles[t][k])];
+      (*triangle_texture_rgb)[t] = static_cast<int32_t>(texel_rgb(tex, c / 3.f));
+    }
+  }
   return scene;
 }
 

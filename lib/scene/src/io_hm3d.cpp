@@ -132,12 +132,17 @@ Scene load_hm3d(const fs::path& glb) {
 Scene load_hm3d(const fs::path& glb, const fs::path& mesh, const fs::path& txt) {
   const std::map<uint32_t, io_detail::Hm3dObject> table = io_detail::read_hm3d_semantic_txt(txt);
   if (!fs::exists(mesh)) throw InputError(txt.string(), "", "has no " + mesh.filename().string());
-  Scene scene = load_mesh_assimp(mesh);
+  // HM3D-Semantics v0.2 draws its objects in textures (has_semantic_textures); our exporter and
+  // older files in vertex colours.
+  std::vector<int32_t> texture_rgb;
+  Scene scene =
+      io_detail::load_assimp(mesh, nullptr, nullptr, nullptr, nullptr, nullptr, &texture_rgb);
   scene.id = hm3d_base(glb);
-  if (scene.colors.size() != scene.positions.size())
+  const bool textured =
+      std::any_of(texture_rgb.begin(), texture_rgb.end(), [](int32_t c) { return c >= 0; });
+  if (!textured && scene.colors.size() != scene.positions.size())
     throw InputError(mesh.string(), "COLOR_0",
-                     "has no vertex colours to read the objects from (objects drawn in a texture, "
-                     "habitat-sim's has_semantic_textures, are not read)");
+                     "has neither vertex colours nor a texture to read the objects from");
   std::map<int, SceneObject> objects;
   for (const auto& [rgb, o] : table) {
     SceneObject obj;
@@ -150,18 +155,30 @@ Scene load_hm3d(const fs::path& glb, const fs::path& mesh, const fs::path& txt) 
   scene.triangle_object.assign(scene.triangles.size(), 0);
   scene.validate(mesh.string());  // index ranges before the colours are read through them
   for (size_t t = 0; t < scene.triangles.size(); ++t) {
-    // A triangle is its first vertex's object (the semantic mesh keeps objects' vertices apart).
-    const Vec3f& c = scene.colors[static_cast<size_t>(scene.triangles[t][0])];
-    const uint32_t rgb = static_cast<uint32_t>(linear_to_srgb(c.x()) << 16) |
-                         static_cast<uint32_t>(linear_to_srgb(c.y()) << 8) |
-                         static_cast<uint32_t>(linear_to_srgb(c.z()));
+    uint32_t rgb = 0;
+    if (textured) {
+      // The texel at the triangle's uv centroid: a texture's 8-bit values are the sRGB codes.
+      if (texture_rgb[t] < 0)
+        throw InputError(mesh.string(), "triangle " + std::to_string(t),
+                         "has no texture where the rest of the mesh has");
+      rgb = static_cast<uint32_t>(texture_rgb[t]);
+    } else {
+      // A triangle is its first vertex's object (the semantic mesh keeps objects' vertices
+      // apart).
+      const Vec3f& c = scene.colors[static_cast<size_t>(scene.triangles[t][0])];
+      rgb = static_cast<uint32_t>(linear_to_srgb(c.x()) << 16) |
+            static_cast<uint32_t>(linear_to_srgb(c.y()) << 8) |
+            static_cast<uint32_t>(linear_to_srgb(c.z()));
+    }
     if (rgb == 0) continue;  // Unknown: structure
     const auto it = table.find(rgb);
     if (it == table.end())
       throw InputError(
           mesh.string(), "triangle " + std::to_string(t),
-          "vertex colour " + hex(rgb) + " is not in " + txt.filename().string() +
-              (rgb == 0xffffff ? " (a part of the mesh without vertex colours?)" : ""));
+          std::string(textured ? "texture colour " : "vertex colour ") + hex(rgb) + " is not in " +
+              txt.filename().string() +
+              (rgb == 0xffffff && !textured ? " (a part of the mesh without vertex colours?)"
+                                            : ""));
     scene.triangle_object[t] = it->second.id;
   }
   // Its colours are the objects' codes, not what a camera sees: a neutral grey instead.

@@ -29,6 +29,15 @@ std::string encode_sidecar(const Scene& scene, const std::vector<MeshObject>& me
 
 namespace beyond::io_detail {
 
+/// load_mesh_assimp, and when `triangle_texture_rgb` is given, per triangle the colour (0xRRGGBB,
+/// the texture's own 8-bit values) of its material's base-colour texture at the triangle's uv
+/// centroid (nearest texel; -1 for a triangle without a texture). Throws InputError naming the
+/// file and the material for a texture that cannot be read or decoded.
+Scene load_assimp(const fs::path& path, std::vector<std::string>* names,
+                  std::vector<int32_t>* triangle_name_index,
+                  std::vector<std::string>* element_names, std::vector<int32_t>* triangle_element,
+                  std::vector<int32_t>* element_parent, std::vector<int32_t>* triangle_texture_rgb);
+
 /// A mesh read by our own PLY reader (assimp drops custom face properties).
 struct PlyMesh {
   Scene scene;                       ///< positions, optional normals/colours, triangles

@@ -111,7 +111,8 @@ struct EvalContext {
   Camera camera;      ///< of options.sensor
   CategoryTable table = CategoryTable::thesis_default();
   /// Made from options.scene_load.name_patterns (NamePatternTable::user_then_builtin): throws
-  /// InputError for a bad file, so a context is made before anything is written.
+  /// InputError for a bad file (or a bad options.scene_load.dataset_config), so a context is
+  /// made before anything is written.
   NamePatternTable patterns;
 };
 

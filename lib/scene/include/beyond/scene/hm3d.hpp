@@ -11,7 +11,9 @@ namespace beyond {
 /// `id,RRGGBB,"category",region`). load_scene reads it for a .glb whose semantic.txt is beside it
 /// (and no beyond sidecar): geometry and objects from the semantic mesh, each object's room_id its
 /// region; the colours become a neutral grey (the render mesh's textures are not read); a colour
-/// the text does not list is an InputError naming the mesh, the triangle and the colour.
+/// the text does not list is an InputError naming the mesh, the triangle and the colour. A
+/// semantic mesh whose objects are drawn in its texture (HM3D-Semantics v0.2) gives each
+/// triangle the texel under its uv centroid.
 fs::path hm3d_semantic_txt_for(const fs::path& glb);
 fs::path hm3d_semantic_mesh_for(const fs::path& glb);  ///< <scene>.semantic.glb beside `glb`
 Scene load_hm3d(const fs::path& glb);
