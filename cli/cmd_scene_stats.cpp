@@ -7,10 +7,13 @@
 #include <beyond/core/table.hpp>
 #include <beyond/nav/agent.hpp>
 #include <beyond/nav/complexity.hpp>
+#include <beyond/nav/navmesh.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/name_patterns.hpp>
 #include <beyond/scene/stats.hpp>
 
+#include <algorithm>
+#include <functional>
 #include <iostream>
 
 namespace {
@@ -91,6 +94,7 @@ int run(const Options& o) {
                                                   : CategoryTable::from_json_file(o.categories);
   std::vector<SceneStats> all;
   std::vector<ComplexityResult> nav;
+  std::vector<std::vector<double>> island_areas;  // per scene, largest first
   const std::string body = body_preset(o);
   const AgentSpec agent = agent_preset(body);
   const SceneLoadChoice choice = o.load.choice_for(o.scenes);
@@ -107,6 +111,10 @@ int run(const Options& o) {
     if (!o.no_nav) {
       const NavMesh mesh = NavMesh::build_cached(scene, agent.navmesh_settings(), o.cache);
       nav.push_back(navigation_complexity(mesh));
+      std::vector<double> areas;
+      for (const NavIsland& island : mesh.islands()) areas.push_back(island.area);
+      std::sort(areas.begin(), areas.end(), std::greater<>());
+      island_areas.push_back(std::move(areas));
     }
   }
 
@@ -122,6 +130,7 @@ int run(const Options& o) {
                                       {"mean_ratio", nav[i].mean_ratio},
                                       {"pairs", nav[i].pairs},
                                       {"agent", body}};
+      if (!nav.empty()) j["navmesh_island_areas_m2"] = island_areas[i];
       arr.push_back(j);
     }
     text = json({{"scenes", arr}}).dump(2) + "\n";
@@ -152,6 +161,14 @@ int run(const Options& o) {
                 (st.name.empty() ? "" : " (" + st.name + ")") + ": floor at " + fmt(st.y, 2) +
                 " m, indoor floor " + fmt(st.indoor_floor_area_m2, 1) + " m²\n";
       }
+    // Islands: a storey a stair does not join, or a room behind a closed door, is one of its own.
+    for (size_t i = 0; i < island_areas.size(); ++i) {
+      const std::vector<double>& a = island_areas[i];
+      std::string largest;
+      for (size_t k = 0; k < a.size() && k < 3; ++k) largest += (k ? ", " : "") + fmt(a[k], 1);
+      text += all[i].id + " navmesh (" + body + "): " + std::to_string(a.size()) +
+              " island(s), the largest " + largest + " m²\n";
+    }
   }
   if (o.out.empty())
     std::cout << text;

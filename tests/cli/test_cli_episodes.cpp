@@ -221,6 +221,18 @@ TEST(CliEpisodes, ARealIfcHouseIsWalkableWithItsDoorsOpenAndTheOracleReachesEver
   EXPECT_EQ(open[1], 1);
   EXPECT_EQ(open[2], 0);
   EXPECT_GE(islands("closed")[0], 3);
+  // scene-stats lists the same islands, largest first: with the doors open the two storeys are
+  // the two largest (the stair does not join them: docs/real-buildings.md).
+  const json with_nav = json::parse(run("scene-stats --json --scenes " + house).out)["scenes"][0];
+  const json& areas = with_nav["navmesh_island_areas_m2"];
+  ASSERT_GE(areas.size(), 2u);
+  EXPECT_GT(areas[1].get<double>(), 50.0);
+  EXPECT_GE(areas[0].get<double>(), areas[1].get<double>());
+  const CliResult text = run("scene-stats --scenes " + house);
+  EXPECT_NE(text.out.find("AC14-FZK-Haus navmesh (habitat-mp3d-2020): " +
+                          std::to_string(areas.size()) + " island(s), the largest"),
+            std::string::npos)
+      << text.out;
 
   // Episodes for every goal class the house has (bed, chair, toilet), and the oracle finds them.
   const fs::path eps = work() / "fzk_episodes";
