@@ -71,11 +71,9 @@ std::optional<Scene> load_habitat_layout(const fs::path& glb, const StageAssets*
     if (!is_file(d)) return std::nullopt;  // habitat-sim, too, goes on without semantics
     const std::string ext = lower_ascii(d.extension().string());
     if (ext == ".house")
-      return load_mp3d(glb,
-                       stage->semantic_asset.empty()
-                           ? glb.parent_path() / (glb.stem().string() + "_semantic.ply")
-                           : stage->semantic_asset,
-                       d);
+      return load_mp3d(
+          glb, stage->semantic_asset.empty() ? mp3d_semantic_ply_for(glb) : stage->semantic_asset,
+          d);
     if (ext == ".txt")
       return load_hm3d(
           glb, stage->semantic_asset.empty() ? hm3d_semantic_mesh_for(glb) : stage->semantic_asset,
@@ -99,12 +97,16 @@ std::vector<Floor> ifc_storey_floors(const Scene& scene, const std::vector<std::
                                      const std::vector<NameKind>& kinds) {
   constexpr float kBand = 0.05f;
   std::vector<int> storey_of(elements.size(), -1);
+  std::vector<char> slab(elements.size(), 0);
   std::vector<std::string> names;
-  for (size_t e = 0; e < elements.size(); ++e)
-    if (const NodeName n = parse_node_name(elements[e]); n.ifc_class == "IfcBuildingStorey") {
+  for (size_t e = 0; e < elements.size(); ++e) {
+    const NodeName n = parse_node_name(elements[e]);
+    slab[e] = n.ifc_class == "IfcSlab";
+    if (n.ifc_class == "IfcBuildingStorey") {
       storey_of[e] = static_cast<int>(names.size());
       names.push_back(n.element);
     }
+  }
   if (names.empty()) return {};
   // Parents come before their children (assimp's depth-first order); walk up where they do not.
   for (size_t e = 0; e < elements.size(); ++e)
@@ -125,10 +127,9 @@ std::vector<Floor> ifc_storey_floors(const Scene& scene, const std::vector<std::
     const double y = (a.y() + scene.positions[static_cast<size_t>(tri[1])].y() +
                       scene.positions[static_cast<size_t>(tri[2])].y()) /
                      3.0;
-    const bool slab = parse_node_name(elements[static_cast<size_t>(e)]).ifc_class == "IfcSlab";
     const int band = static_cast<int>(std::floor(y / kBand));
     auto& s = bands[static_cast<size_t>(storey_of[static_cast<size_t>(e)])];
-    for (int k = slab ? 0 : 1; k < 2; ++k) {
+    for (int k = slab[static_cast<size_t>(e)] ? 0 : 1; k < 2; ++k) {
       s[static_cast<size_t>(k)][band].first += area;
       s[static_cast<size_t>(k)][band].second += area * y;
     }

@@ -179,9 +179,12 @@ fs::path mp3d_house_for(const fs::path& glb) {
   return glb.parent_path() / (glb.stem().string() + ".house");
 }
 
+fs::path mp3d_semantic_ply_for(const fs::path& glb) {
+  return glb.parent_path() / (glb.stem().string() + "_semantic.ply");
+}
+
 Scene load_mp3d(const fs::path& glb) {
-  return load_mp3d(glb, glb.parent_path() / (glb.stem().string() + "_semantic.ply"),
-                   mp3d_house_for(glb));
+  return load_mp3d(glb, mp3d_semantic_ply_for(glb), mp3d_house_for(glb));
 }
 
 Scene load_mp3d(const fs::path& glb, const fs::path& ply_path, const fs::path& house_path) {

@@ -13,6 +13,7 @@ namespace beyond {
 /// label, its footprint its box; level l is floor l at its box's bottom. A face whose object_id
 /// the house does not have is an InputError naming the PLY, the face and the house file.
 fs::path mp3d_house_for(const fs::path& glb);
+fs::path mp3d_semantic_ply_for(const fs::path& glb);  ///< <scan>_semantic.ply beside `glb`
 Scene load_mp3d(const fs::path& glb);
 /// The same with the semantic PLY and house file named (a dataset config's semantic_asset and
 /// semantic_descriptor_filename).
