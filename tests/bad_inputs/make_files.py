@@ -94,5 +94,26 @@ text("scene_truncated.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty f
 text("scene_no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 0 1\n")
 with open(os.path.join(out, "scene_garbage.glb"), "wb") as f:
     f.write(b"glTF\x02\x00\x00\x00garbage-not-a-real-glb" * 3)
+def tiny_glb():
+    """A valid binary glTF of one triangle."""
+    import struct
+    pos = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 0, 1)
+    idx = struct.pack("<3I", 0, 1, 2)
+    binc = pos + idx
+    doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+           "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+           "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                          "min": [0, 0, 0], "max": [1, 0, 1]},
+                         {"bufferView": 1, "componentType": 5125, "count": 3, "type": "SCALAR"}],
+           "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                           {"buffer": 0, "byteOffset": 36, "byteLength": 12}],
+           "buffers": [{"byteLength": 48}]}
+    j = json.dumps(doc).encode()
+    j += b" " * (-len(j) % 4)
+    return (struct.pack("<4sII", b"glTF", 2, 12 + 8 + len(j) + 8 + len(binc)) +
+            struct.pack("<I4s", len(j), b"JSON") + j + struct.pack("<I4s", len(binc), b"BIN\0") + binc)
+glb = tiny_glb()
+with open(os.path.join(out, "scene_truncated.glb"), "wb") as f:  # its first half
+    f.write(glb[: len(glb) // 2])
 text("scene_bad.ifc", "ISO-10303-21;\nHEADER;\nFILE_SCHEMA(('IFC4'));\nENDSEC;\nDATA;\n#1=IFCWALL(garbage;\nENDSEC;\nEND-ISO-10303-21;\n")
 text("sidecar_bad.semantic.json", '{"objects": "none"}')
