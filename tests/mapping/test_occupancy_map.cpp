@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <set>
+#include <vector>
 
 namespace beyond {
 namespace {
@@ -29,6 +30,21 @@ OccupancyMap observe_box(OccupancyConfig cfg = {}) {
   OccupancyMap occ(cfg);
   occ.update(cloud);
   return occ;
+}
+
+TEST(Grid, FloorToIntIsStdFloorOnTheMapsRange) {
+  // Every float the maps can meet (cells of points within a few km), integers, halves, the
+  // neighbours of integers, negatives and +-0.
+  std::vector<float> vs = {0.f,        -0.f,   0.5f,    -0.5f,      1.f,
+                           -1.f,       1e-30f, -1e-30f, 16777216.f, -16777216.f,
+                           16777217.f, 3e7f,   -3e7f,   255.49998f, -255.49998f};
+  for (float v = -3000.f; v <= 3000.f; v += 0.37f) vs.push_back(v);
+  for (int i = -600; i <= 600; ++i) {
+    const float x = static_cast<float>(i);
+    vs.insert(vs.end(), {x, std::nextafter(x, -1e9f), std::nextafter(x, 1e9f), x + 0.5f});
+  }
+  for (const float v : vs)
+    ASSERT_EQ(floor_to_int(v), static_cast<int>(std::floor(v))) << "v = " << v;
 }
 
 TEST(OccupancyMap, BoxScene) {

@@ -132,6 +132,51 @@ TEST(Inflate, EqualsTheDiscDefinitionOnRandomGrids) {
   }
 }
 
+TEST(Inflate, IncrementalEqualsAFullInflationAfterEachChange) {
+  // An agent's grid step after step: a few cells change (added, removed, at the borders), or
+  // none, or the window or radius changes. Each result must be the full inflation's, and a
+  // small change must not recompute the whole grid.
+  std::mt19937 rng(11);
+  IncrementalInflater inc;
+  Inflater full;
+  Grid<uint8_t> g(60, 45, 0), got, want;
+  for (auto& v : g.data) v = rng() % 11 == 0;
+  double radius = 1.8;
+  int partial = 0;
+  for (int step = 0; step < 120; ++step) {
+    const int kind = static_cast<int>(rng() % 10);
+    if (kind == 0) {  // a new window
+      g = Grid<uint8_t>(40 + static_cast<int>(rng() % 30), 30 + static_cast<int>(rng() % 30), 0);
+      for (auto& v : g.data) v = rng() % 11 == 0;
+    } else if (kind == 1) {
+      radius = radius == 1.8 ? 3.5 : 1.8;
+    } else if (kind >= 3) {  // a few cells flip, anywhere (borders included)
+      const int n = 1 + static_cast<int>(rng() % 6);
+      for (int k = 0; k < n; ++k) {
+        const int r = static_cast<int>(rng() % static_cast<unsigned>(g.rows));
+        const int c = static_cast<int>(rng() % static_cast<unsigned>(g.cols));
+        g(r, c) = g(r, c) ? 0 : 1;
+      }
+    }  // kind 2: nothing changes
+    inc.run(g, radius, got);
+    full.run(g, radius, want);
+    ASSERT_EQ(got.rows, want.rows) << "step " << step;
+    ASSERT_EQ(got.cols, want.cols) << "step " << step;
+    ASSERT_EQ(got.data, want.data) << "step " << step << " radius " << radius;
+    if (kind == 2) {
+      EXPECT_EQ(inc.last_recomputed(), 0u) << "step " << step;
+    } else if (kind >= 3 && inc.last_recomputed() < g.data.size()) {
+      ++partial;
+    }
+  }
+  EXPECT_GT(partial, 40);  // most small changes stayed local
+  // forget() makes the next run a full one.
+  inc.forget();
+  inc.run(g, radius, got);
+  EXPECT_EQ(inc.last_recomputed(), g.data.size());
+  EXPECT_EQ(got.data, want.data);
+}
+
 TEST(Inflate, BlocksATooNarrowGap) {
   // A wall across row 5 with a 3-cell gap at columns 4-6.
   Grid<uint8_t> g(11, 11, 0), inf1, inf2;

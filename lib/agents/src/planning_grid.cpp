@@ -49,7 +49,7 @@ void PlanningGrid::inflate(double radius_cells) {
 
 void PlanningGrid::clearance(double radius_cells, double inflation_cells) {
   if (radius_cells > inflation_cells)
-    inflater_.run(blocked_, radius_cells, clear_);
+    clear_inflater_.run(blocked_, radius_cells, clear_);
   else
     clear_ = inflated_;
 }

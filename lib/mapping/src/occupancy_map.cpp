@@ -13,6 +13,63 @@ constexpr uint8_t kUnknown = static_cast<uint8_t>(CellState::Unknown);
 constexpr uint8_t kFree = static_cast<uint8_t>(CellState::Free);
 constexpr uint8_t kObstacle = static_cast<uint8_t>(CellState::Obstacle);
 
+// The used points of a cloud: `rows` x `cols` points `pitch` apart between rows, every
+// `stride`-th row and column.
+struct PointRows {
+  const MapPoint* points;
+  int rows, cols;
+  size_t pitch;
+  int stride;
+};
+
+// What a point's classification reads, by value so that the loop holds it in registers.
+struct PointClassifier {
+  float camx, camz, fx, fz, rx, rz;  // camera centre, forward and right directions
+  float umax, bin_scale, last_bin;   // bins: see OccupancyMap::update
+  float floor_y, h_floor, h_top, h_drop;
+};
+
+// Per used point, in row-major order: its bin over the horizontal angle, its squared horizontal
+// distance, and its kind: 0 = skipped (clipped near), 1 = free up to it (clipped far, or not an
+// obstacle), 2 = an obstacle point.
+// One used point: its bin over the horizontal angle, its squared horizontal distance, and its
+// kind: 0 = skipped (clipped near), 1 = free up to it (clipped far, or not an obstacle), 2 = an
+// obstacle point.
+template <bool kTan>
+inline void classify_point(const PointClassifier& c, const MapPoint& p, int32_t& bin, float& d2,
+                           uint8_t& kind) {
+  const float vx = p.x - c.camx, vz = p.z - c.camz;
+  const float fwd = vx * c.fx + vz * c.fz, lat = vx * c.rx + vz * c.rz;
+  d2 = vx * vx + vz * vz;
+  const float u = kTan ? lat / fwd + c.umax : std::atan2(lat, fwd) + static_cast<float>(M_PI);
+  // Clamped before the conversion (NaN -> 0: a point with no direction): the same bin as
+  // truncating and then clamping, without an out-of-range float-to-int conversion.
+  float x = u * c.bin_scale;
+  x = x >= 0.f ? x : 0.f;
+  x = x < c.last_bin ? x : c.last_bin;
+  bin = static_cast<int32_t>(x);
+  const float h = p.y - c.floor_y;
+  const bool obstacle = (h > c.h_floor && h <= c.h_top) || h < c.h_drop;
+  kind = (p.flags & kPointClippedNear) ? 0 : (p.flags & kPointClippedFar) ? 1 : obstacle ? 2 : 1;
+}
+
+template <bool kTan>
+void classify_points(const PointClassifier c, const PointRows& in, int32_t* __restrict bin,
+                     float* __restrict d2, uint8_t* __restrict kind) {
+  if (in.stride == 1 && in.rows == 1) {
+    const MapPoint* pts = in.points;
+    const size_t n = static_cast<size_t>(in.cols);
+    for (size_t k = 0; k < n; ++k) classify_point<kTan>(c, pts[k], bin[k], d2[k], kind[k]);
+    return;
+  }
+  size_t k = 0;
+  for (int r = 0; r < in.rows; r += in.stride) {
+    const MapPoint* line = in.points + static_cast<size_t>(r) * in.pitch;
+    for (int col = 0; col < in.cols; col += in.stride, ++k)
+      classify_point<kTan>(c, line[col], bin[k], d2[k], kind[k]);
+  }
+}
+
 }  // namespace
 
 const ParamTable<OccupancyConfig>& occupancy_config_params() {
@@ -184,71 +241,61 @@ void OccupancyMap::update(const PointCloud& cloud) {
   bin_seen_.assign(static_cast<size_t>(bins), -1.f);
   const float bin_scale = use_tan ? (umax > 0.f ? bins / (2.f * umax * 1.0001f) : 0.f)
                                   : static_cast<float>(bins / (2.0 * M_PI * 1.0001));
-  auto bin_of = [&](float fwd, float lat) {
-    const float u = use_tan ? lat / fwd + umax : std::atan2(lat, fwd) + static_cast<float>(M_PI);
-    // Clamped before the conversion (NaN -> 0: a point with no direction): the same bin as
-    // truncating and then clamping, without an out-of-range float-to-int conversion.
-    float x = u * bin_scale;
-    x = x >= 0.f ? x : 0.f;
-    x = x < static_cast<float>(bins - 1) ? x : static_cast<float>(bins - 1);
-    return static_cast<int>(x);
-  };
 
-  // Two passes over the points: a branch-free one (vectorisable: the bin's division included)
-  // giving each point its bin, squared horizontal distance and kind, then the scatter into the
-  // bins and the hit counts. Same arithmetic as one pass, so the same map.
+  // Two passes over the used points, each a plain loop over locals (the first has no stores but
+  // its own outputs, so the compiler keeps everything in registers): the first gives each point
+  // its bin, squared horizontal distance and kind, the second scatters them into the bins and the
+  // hit counts, in the same order as one pass would.
   const size_t npts = all ? cloud.points.size()
                           : static_cast<size_t>((hgt + stride - 1) / stride) *
                                 static_cast<size_t>((w + stride - 1) / stride);
   pt_bin_.resize(npts);
   pt_d2_.resize(npts);
   pt_kind_.resize(npts);
-  size_t k = 0;
-  auto classify = [&](const MapPoint& p, size_t i) {
-    const float vx = p.x - camx, vz = p.z - camz;
-    const float fwd = vx * fx + vz * fz, lat = vx * rx + vz * rz;
-    pt_d2_[i] = vx * vx + vz * vz;  // squared horizontal distance (sqrt per bin only)
-    pt_bin_[i] = bin_of(fwd, lat);
-    const float h = p.y - floor_y;
-    const bool obstacle = (h > h_floor && h <= h_top) || h < h_drop;
-    // 0 = skipped (clipped near), 1 = free up to it (clipped far, or not an obstacle),
-    // 2 = an obstacle point.
-    pt_kind_[i] = (p.flags & kPointClippedNear)  ? 0
-                  : (p.flags & kPointClippedFar) ? 1
-                  : obstacle                     ? 2
-                                                 : 1;
-  };
-  if (all) {
-    const MapPoint* pts = cloud.points.data();
-    for (size_t i = 0; i < npts; ++i) classify(pts[i], i);
-  } else {
-    for_points([&](const MapPoint& p) {
-      classify(p, k++);
-      return true;
-    });
-  }
-  k = 0;
-  auto scatter = [&](const MapPoint& p) {
-    const size_t i = k++;
-    const uint8_t kind = pt_kind_[i];
-    if (kind == 0) return true;
-    const size_t b = static_cast<size_t>(pt_bin_[i]);
-    const float hd2 = pt_d2_[i];
-    if (kind == 1) {
-      bin_seen_[b] = std::max(bin_seen_[b], hd2);
-      return true;
+  // The used points as rows of a (rows x cols) image with this pitch and stride ("all": one row).
+  const PointRows rows_of =
+      all ? PointRows{cloud.points.data(), 1, static_cast<int>(cloud.points.size()),
+                      cloud.points.size(), 1}
+          : PointRows{cloud.points.data(), hgt, w, static_cast<size_t>(w), stride};
+  const PointClassifier classifier{
+      camx,    camz,    fx,    fz,    rx, rz, umax, bin_scale, static_cast<float>(bins - 1),
+      floor_y, h_floor, h_top, h_drop};
+  if (use_tan)
+    classify_points<true>(classifier, rows_of, pt_bin_.data(), pt_d2_.data(), pt_kind_.data());
+  else
+    classify_points<false>(classifier, rows_of, pt_bin_.data(), pt_d2_.data(), pt_kind_.data());
+  {
+    const int32_t* pb = pt_bin_.data();
+    const float* pd = pt_d2_.data();
+    const uint8_t* pk = pt_kind_.data();
+    float* seen = bin_seen_.data();
+    float* obst = bin_obstacle_.data();
+    uint16_t* hits = hits_.data();
+    size_t k = 0;
+    for (int r = 0; r < rows_of.rows; r += rows_of.stride) {
+      const MapPoint* line = rows_of.points + static_cast<size_t>(r) * rows_of.pitch;
+      for (int c = 0; c < rows_of.cols; c += rows_of.stride) {
+        const size_t i = k++;
+        const uint8_t kind = pk[i];
+        if (kind == 0) continue;
+        const size_t b = static_cast<size_t>(pb[i]);
+        const float hd2 = pd[i];
+        if (kind == 1) {
+          seen[b] = std::max(seen[b], hd2);
+          continue;
+        }
+        obst[b] = std::min(obst[b], hd2);
+        const MapPoint& p = line[c];
+        const int col = floor_to_int(p.x * inv_res + 0.5f) + half;
+        const int row = floor_to_int(p.z * inv_res + 0.5f) + half;
+        if (row < 0 || col < 0 || row >= size || col >= size) continue;
+        const size_t idx =
+            static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col);
+        if (hits[idx] == 0) hit_list_.push_back(static_cast<uint32_t>(idx));
+        if (hits[idx] < 65535) ++hits[idx];
+      }
     }
-    bin_obstacle_[b] = std::min(bin_obstacle_[b], hd2);
-    const int col = static_cast<int>(std::floor(p.x * inv_res + 0.5f)) + half;
-    const int row = static_cast<int>(std::floor(p.z * inv_res + 0.5f)) + half;
-    if (row < 0 || col < 0 || row >= size || col >= size) return true;
-    const size_t idx =
-        static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col);
-    if (hits_[idx] == 0) hit_list_.push_back(static_cast<uint32_t>(idx));
-    if (hits_[idx] < 65535) ++hits_[idx];
-    return true;
-  };
-  for_points(scatter);
+  }
 
   // Free distance per bin (metres; -1 = no point in the bin), reusing bin_seen_.
   const float step = 0.5f * static_cast<float>(g.resolution);
@@ -271,33 +318,52 @@ void OccupancyMap::update(const PointCloud& cloud) {
       left = b;
     }
   }
-  // Free rays.
-  const float max_range = static_cast<float>(config_.max_range);
-  for (int b = 0; b < bins; ++b) {
-    const float d = std::min(bin_seen_[static_cast<size_t>(b)], max_range);
-    if (!(d > 0.f)) continue;
-    const float u = (static_cast<float>(b) + 0.5f) / bin_scale;
-    float dfx, dlat;
-    if (use_tan) {
-      const float t = u - umax;
-      const float inv = 1.f / std::sqrt(1.f + t * t);
-      dfx = inv;
-      dlat = t * inv;
-    } else {
-      const float a = u - static_cast<float>(M_PI);
-      dfx = std::cos(a);
-      dlat = std::sin(a);
+  // Free rays: half-cell steps, so most steps repeat the last cell, which is then skipped (a cell
+  // set free stays free). The touched bounds are kept in locals and written back after.
+  {
+    const float max_range = static_cast<float>(config_.max_range);
+    uint8_t* grid = cells_.data();
+    int rmin = row_min_, rmax = row_max_, cmin = col_min_, cmax = col_max_;
+    for (int b = 0; b < bins; ++b) {
+      const float d = std::min(bin_seen_[static_cast<size_t>(b)], max_range);
+      if (!(d > 0.f)) continue;
+      const float u = (static_cast<float>(b) + 0.5f) / bin_scale;
+      float dfx, dlat;
+      if (use_tan) {
+        const float t = u - umax;
+        const float inv = 1.f / std::sqrt(1.f + t * t);
+        dfx = inv;
+        dlat = t * inv;
+      } else {
+        const float a = u - static_cast<float>(M_PI);
+        dfx = std::cos(a);
+        dlat = std::sin(a);
+      }
+      const float dx = dfx * fx + dlat * rx, dz = dfx * fz + dlat * rz;
+      const int n = static_cast<int>(d / step);
+      size_t last = std::numeric_limits<size_t>::max();
+      for (int i = 0; i <= n; ++i) {
+        const float s = std::min(d, static_cast<float>(i) * step);
+        const float x = camx + s * dx, z = camz + s * dz;
+        const int col = floor_to_int(x * inv_res + 0.5f) + half;
+        const int row = floor_to_int(z * inv_res + 0.5f) + half;
+        if (row < 0 || col < 0 || row >= size || col >= size) break;
+        const size_t idx =
+            static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col);
+        if (idx == last) continue;
+        last = idx;
+        if (grid[idx] != kUnknown) continue;
+        grid[idx] = kFree;
+        rmin = std::min(rmin, row);
+        rmax = std::max(rmax, row);
+        cmin = std::min(cmin, col);
+        cmax = std::max(cmax, col);
+      }
     }
-    const float dx = dfx * fx + dlat * rx, dz = dfx * fz + dlat * rz;
-    const int n = static_cast<int>(d / step);
-    for (int i = 0; i <= n; ++i) {
-      const float s = std::min(d, static_cast<float>(i) * step);
-      const float x = camx + s * dx, z = camz + s * dz;
-      const int col = static_cast<int>(std::floor(x * inv_res + 0.5f)) + half;
-      const int row = static_cast<int>(std::floor(z * inv_res + 0.5f)) + half;
-      if (row < 0 || col < 0 || row >= size || col >= size) break;
-      set_free(static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col));
-    }
+    row_min_ = rmin;
+    row_max_ = rmax;
+    col_min_ = cmin;
+    col_max_ = cmax;
   }
 
   // Obstacles.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 
 namespace beyond {
@@ -75,6 +76,65 @@ void Inflater::run(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8
       for (int c = 0; c < cols; ++c) o[c] |= h[c];
     }
   }
+}
+
+void IncrementalInflater::run(const Grid<uint8_t>& blocked, double radius_cells,
+                              Grid<uint8_t>& out) {
+  const int rows = blocked.rows, cols = blocked.cols;
+  if (!valid_ || radius_cells != radius_ || rows != last_in_.rows || cols != last_in_.cols) {
+    full_.run(blocked, radius_cells, last_out_);
+    last_in_ = blocked;
+    radius_ = radius_cells;
+    valid_ = true;
+    last_recomputed_ = blocked.data.size();
+    out = last_out_;
+    return;
+  }
+  // The box of the input cells that changed.
+  int r0 = rows, r1 = -1, c0 = cols, c1 = -1;
+  const size_t w = static_cast<size_t>(cols);
+  for (int r = 0; r < rows; ++r) {
+    const uint8_t* a = blocked.data.data() + static_cast<size_t>(r) * w;
+    const uint8_t* b = last_in_.data.data() + static_cast<size_t>(r) * w;
+    if (std::memcmp(a, b, w) == 0) continue;
+    r0 = std::min(r0, r);
+    r1 = r;
+    int first = 0, last = cols - 1;
+    while (a[first] == b[first]) ++first;
+    while (a[last] == b[last]) --last;
+    c0 = std::min(c0, first);
+    c1 = std::max(c1, last);
+  }
+  last_recomputed_ = 0;
+  if (r1 >= 0) {
+    const int rad = radius_cells > 0.0 ? static_cast<int>(std::floor(radius_cells + 1e-9)) : 0;
+    // V: the cells whose disc meets the changed box; S: every cell some cell of V reads.
+    const int vr0 = std::max(0, r0 - rad), vr1 = std::min(rows - 1, r1 + rad);
+    const int vc0 = std::max(0, c0 - rad), vc1 = std::min(cols - 1, c1 + rad);
+    const int sr0 = std::max(0, r0 - 2 * rad), sr1 = std::min(rows - 1, r1 + 2 * rad);
+    const int sc0 = std::max(0, c0 - 2 * rad), sc1 = std::min(cols - 1, c1 + 2 * rad);
+    const int sw = sc1 - sc0 + 1;
+    sub_in_.rows = sr1 - sr0 + 1;
+    sub_in_.cols = sw;
+    sub_in_.data.resize(static_cast<size_t>(sub_in_.rows) * static_cast<size_t>(sw));
+    for (int r = sr0; r <= sr1; ++r)
+      std::memcpy(sub_in_.data.data() + static_cast<size_t>(r - sr0) * static_cast<size_t>(sw),
+                  blocked.data.data() + static_cast<size_t>(r) * w + static_cast<size_t>(sc0),
+                  static_cast<size_t>(sw));
+    full_.run(sub_in_, radius_cells, sub_out_);
+    const size_t vw = static_cast<size_t>(vc1 - vc0 + 1);
+    for (int r = vr0; r <= vr1; ++r)
+      std::memcpy(last_out_.data.data() + static_cast<size_t>(r) * w + static_cast<size_t>(vc0),
+                  sub_out_.data.data() + static_cast<size_t>(r - sr0) * static_cast<size_t>(sw) +
+                      static_cast<size_t>(vc0 - sc0),
+                  vw);
+    for (int r = r0; r <= r1; ++r)
+      std::memcpy(last_in_.data.data() + static_cast<size_t>(r) * w + static_cast<size_t>(c0),
+                  blocked.data.data() + static_cast<size_t>(r) * w + static_cast<size_t>(c0),
+                  static_cast<size_t>(c1 - c0 + 1));
+    last_recomputed_ = sub_in_.data.size();
+  }
+  out = last_out_;
 }
 
 double octile_distance(const Cell& a, const Cell& b) {

@@ -147,8 +147,8 @@ void accumulate(const SemanticMapConfig& cfg, const PointCloud& cloud, Lookup&& 
     float conf;
     lookup(p.pixel, ch, conf);
     if (ch < 0 || ch >= cfg.semantic_channels || !(conf > 0.f)) continue;
-    const int col = static_cast<int>(std::floor(p.x * inv_res + 0.5f)) + half;
-    const int row = static_cast<int>(std::floor(p.z * inv_res + 0.5f)) + half;
+    const int col = floor_to_int(p.x * inv_res + 0.5f) + half;
+    const int row = floor_to_int(p.z * inv_res + 0.5f) + half;
     if (row < 0 || col < 0 || row >= size || col >= size) continue;
     const uint32_t key = static_cast<uint32_t>(ch) * cells +
                          static_cast<uint32_t>(row) * static_cast<uint32_t>(size) +

@@ -83,7 +83,9 @@ class PlanningGrid {
   double kept_length_ = 0.0;
   Grid<uint8_t> blocked_, inflated_, clear_;
   Grid<float> from_agent_;
-  Inflater inflater_;         ///< buffers reused step after step
+  /// One per grid it fills: each recomputes only around the cells blocked() changed in since
+  /// its last call (same window and radius), so a step that adds few obstacles costs little.
+  IncrementalInflater inflater_, clear_inflater_;
   FastMarching fm_;           ///< likewise
   FastMarching agent_front_;  ///< the agent's field, settled on demand
 };

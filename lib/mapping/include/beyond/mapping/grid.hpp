@@ -43,6 +43,14 @@ struct MapPose {
   double tilt = 0.0;  ///< radians, camera pitch, > 0 = up
 };
 
+/// static_cast<int>(std::floor(v)) for a finite v within int's range, in three instructions:
+/// x86-64 without SSE4.1 has no floor instruction, so std::floor is a dozen, and the maps take
+/// the cell of every point. Exact: the truncation is one less than it only where v is below it.
+inline int floor_to_int(float v) {
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<float>(i) ? 1 : 0);
+}
+
 /// A grid cell (row follows +z, col follows +x; see the file comment).
 struct Cell {
   int row = 0;

@@ -54,6 +54,28 @@ class Inflater {
   std::vector<uint8_t> dilated_;
 };
 
+/// An Inflater that remembers its last input and output: run() gives exactly Inflater::run's
+/// grid, but when the input has the shape and radius of the last call it recomputes only the
+/// cells within the radius of the input cells that changed (none changed: a copy). Inflation is
+/// local (a cell reads its disc only), so the changed box grown by 2 x radius, inflated on its
+/// own, is exact on the box grown by 1 x radius, and every other cell keeps its value. An agent
+/// whose map grows by a few obstacle cells per step pays for those, not for the whole grid.
+class IncrementalInflater {
+ public:
+  void run(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out);
+  /// The next run() recomputes the whole grid.
+  void forget() { valid_ = false; }
+  /// Cells recomputed by the last run() (the whole grid on a full run, 0 when nothing changed).
+  size_t last_recomputed() const { return last_recomputed_; }
+
+ private:
+  Inflater full_;
+  Grid<uint8_t> last_in_, last_out_, sub_in_, sub_out_;
+  double radius_ = 0.0;
+  bool valid_ = false;
+  size_t last_recomputed_ = 0;
+};
+
 /// Octile distance (cells) between two cells: the 8-connected shortest path on an empty grid.
 double octile_distance(const Cell& a, const Cell& b);
 
