@@ -13,12 +13,13 @@ GENERATOR ?= Ninja
 # Debian packages the build needs (headers + libraries + tools); python3 + python3-numpy for the
 # external agents' Python client (python/beyond_agent.py) and its tests; libtorch-dev (CPU) for
 # lib/learn, with OpenBLAS (OpenMP build) as the BLAS alternative instead of the slow reference
-# BLAS; libssl-dev for the models' sha256.
+# BLAS; libssl-dev for the models' sha256; libzip-dev and sweethome3d-furniture (real furniture
+# models in zip catalogues) for the houses.
 DEB_PKGS := cmake g++ make pkg-config zlib1g-dev libeigen3-dev nlohmann-json3-dev libcli11-dev \
             libassimp-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev librecast-dev \
             libembree-dev libtbb-dev libgtest-dev libbenchmark-dev gnuplot-nox libopencv-dev \
             ninja-build python3 python3-numpy libtorch-dev libopenblas0-openmp libssl-dev \
-            assimp-testmodels
+            assimp-testmodels libzip-dev sweethome3d-furniture
 
 .PHONY: all deps deps-san build test test-slurm demo models bench format clean install sanitize tsan fuzz fuzz-build
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the bad-input corpus's files (tests/bad_inputs/files/) from one small valid ObjectNav
 dataset of the golden house (valid.json.gz, 2 episodes). Run once; the outputs are committed."""
-import copy, gzip, json, os, sys
+import copy, gzip, json, os, sys, zipfile
 
 here = os.path.dirname(os.path.abspath(__file__))
 out = os.path.join(here, "files")
@@ -117,3 +117,6 @@ with open(os.path.join(out, "scene_truncated.glb"), "wb") as f:  # its first hal
     f.write(glb[: len(glb) // 2])
 text("scene_bad.ifc", "ISO-10303-21;\nHEADER;\nFILE_SCHEMA(('IFC4'));\nENDSEC;\nDATA;\n#1=IFCWALL(garbage;\nENDSEC;\nEND-ISO-10303-21;\n")
 text("sidecar_bad.semantic.json", '{"objects": "none"}')
+text("catalogue_not_zip.sh3f", "this is not a zip archive\n")
+with zipfile.ZipFile(os.path.join(out, "catalogue_no_properties.sh3f"), "w") as z:  # no catalogue
+    z.writestr(zipfile.ZipInfo("README.txt", date_time=(2020, 1, 1, 0, 0, 0)), "no catalogue here\n")

@@ -185,22 +185,20 @@ Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
                                 element_parent, nullptr);
 }
 
-Scene io_detail::load_assimp(const fs::path& path, std::vector<std::string>* names,
-                             std::vector<int32_t>* triangle_name_index,
-                             std::vector<std::string>* element_names,
-                             std::vector<int32_t>* triangle_element,
-                             std::vector<int32_t>* element_parent,
-                             std::vector<int32_t>* triangle_texture_rgb) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path.string(), "", "file not found");
-  if (fs::is_directory(path, ec)) throw InputError(path.string(), "", "is a folder, not a mesh");
-  Assimp::Importer importer;
+namespace {
+
+// The body of both load_assimp forms: `file` is what the importer opens (through its IOSystem),
+// `path` names the mesh in errors and is where textures are read from.
+Scene load_assimp_with(Assimp::Importer& importer, const std::string& file, const fs::path& path,
+                       std::vector<std::string>* names, std::vector<int32_t>* triangle_name_index,
+                       std::vector<std::string>* element_names,
+                       std::vector<int32_t>* triangle_element, std::vector<int32_t>* element_parent,
+                       std::vector<int32_t>* triangle_texture_rgb) {
   // Drop point and line primitives during import; surfaces only.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* ai =
-      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                           aiProcess_SortByPType);
+  const aiScene* ai = importer.ReadFile(
+      file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!ai || !ai->mRootNode || (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw InputError(path.string(), "",
                      std::string("cannot read mesh: ") + importer.GetErrorString());
@@ -248,6 +246,30 @@ Scene io_detail::load_assimp(const fs::path& path, std::vector<std::string>* nam
     }
   }
   return scene;
+}
+
+}  // namespace
+
+Scene io_detail::load_assimp(const fs::path& path, std::vector<std::string>* names,
+                             std::vector<int32_t>* triangle_name_index,
+                             std::vector<std::string>* element_names,
+                             std::vector<int32_t>* triangle_element,
+                             std::vector<int32_t>* element_parent,
+                             std::vector<int32_t>* triangle_texture_rgb) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string(), "", "file not found");
+  if (fs::is_directory(path, ec)) throw InputError(path.string(), "", "is a folder, not a mesh");
+  Assimp::Importer importer;
+  return load_assimp_with(importer, path.string(), path, names, triangle_name_index, element_names,
+                          triangle_element, element_parent, triangle_texture_rgb);
+}
+
+Scene io_detail::load_assimp_io(const std::string& file, std::unique_ptr<Assimp::IOSystem> io,
+                                const std::string& display_name) {
+  Assimp::Importer importer;
+  importer.SetIOHandler(io.release());  // the importer owns it from here
+  return load_assimp_with(importer, file, display_name, nullptr, nullptr, nullptr, nullptr, nullptr,
+                          nullptr);
 }
 
 }  // namespace beyond

@@ -5,9 +5,14 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
+
+namespace Assimp {
+class IOSystem;
+}
 
 namespace beyond::io_detail {
 
@@ -37,6 +42,11 @@ Scene load_assimp(const fs::path& path, std::vector<std::string>* names,
                   std::vector<int32_t>* triangle_name_index,
                   std::vector<std::string>* element_names, std::vector<int32_t>* triangle_element,
                   std::vector<int32_t>* element_parent, std::vector<int32_t>* triangle_texture_rgb);
+
+/// load_assimp of `file` as the importer opens it through `io` (which it takes over): a model
+/// inside an archive (furniture.cpp). Errors name `display_name`; no textures are read.
+Scene load_assimp_io(const std::string& file, std::unique_ptr<Assimp::IOSystem> io,
+                     const std::string& display_name);
 
 /// A mesh read by our own PLY reader (assimp drops custom face properties).
 struct PlyMesh {
