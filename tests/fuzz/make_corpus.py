@@ -10,6 +10,7 @@ import json
 import os
 import random
 import struct
+import zipfile
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = os.path.join(ROOT, "tests", "fuzz", "corpus")
@@ -225,6 +226,28 @@ def name_patterns():
         put("name_patterns", f"seed-rules-{i}.json", compact(doc))
 
 
+def furniture_catalogs():
+    # A small catalogue (two entries, one OBJ with its MTL, a rotation and a \\u escape), its
+    # properties alone, and the bad-input corpus's catalogues.
+    props = ("id=Seed#Catalogue\nname=Seed\nlicense=Public domain\n"
+             "id#1=Seed#toilet\nname#1=Toilets unit\nmodel#1=/seed/t/m.obj\nmultiPartModel#1=true\n"
+             "width#1=40\ndepth#1=70\nheight#1=80\ncreator#1=Caf\\u00e9\n"
+             "id#2=Seed#stand\nname#2=TV stand\nmodel#2=seed/t/m.obj\nwidth#2=120\ndepth#2=50\n"
+             "height#2=60\nelevation#2=10\nmodelRotation#2=0 0 1 0 1 0 -1 0 0\n")
+    obj = "mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 0 1 0\nv 0 0 4\nusemtl w\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+    files = [("PluginFurnitureCatalog.properties", props), ("seed/t/m.obj", obj),
+             ("seed/t/m.mtl", "newmtl w\nKd 0.6 0.4 0.2\n")]
+    import io
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, text in files:
+            z.writestr(zipfile.ZipInfo(name, date_time=(2020, 1, 1, 0, 0, 0)), text)
+    put("furniture_catalog", "seed-catalogue.sh3f", buf.getvalue())
+    put("furniture_catalog", "seed-properties.txt", props)
+    for path in sorted(glob.glob(os.path.join(BAD, "catalogue_*.sh3f"))):
+        put("furniture_catalog", "seed-" + os.path.basename(path), read(path))
+
+
 def main():
     clear()
     habitat()
@@ -242,6 +265,7 @@ def main():
     results()
     model_cards()
     name_patterns()
+    furniture_catalogs()
 
 
 if __name__ == "__main__":

@@ -136,6 +136,10 @@ class ZipArchive {
     zip_stat_init(&st);
     if (zip_stat(z_, name.c_str(), 0, &st) != 0 || (st.valid & ZIP_STAT_SIZE) == 0)
       throw InputError(path_, name, "not in the archive");
+    // A declared size is only a claim: refuse what no furniture model needs (a zip bomb).
+    constexpr zip_uint64_t kMaxBytes = zip_uint64_t{256} << 20;
+    if (st.size > kMaxBytes)
+      throw InputError(path_, name, "over 256 MiB uncompressed: not a furniture file");
     zip_file_t* f = zip_fopen(z_, name.c_str(), 0);
     if (f == nullptr)
       throw InputError(path_, name, std::string("cannot open: ") + zip_strerror(z_));
@@ -424,6 +428,9 @@ Scene FurnitureCatalog::load_model(const FurnitureEntry& entry) const {
     const double len = v.norm();
     n = len > 0.0 ? Vec3f((v / len).cast<float>()) : Vec3f(Vec3f::Zero());
   }
+  for (const Vec3f& p : s.positions)
+    if (!p.allFinite())
+      throw InputError(display, "", "its rotation and size give coordinates that are not finite");
   s.id = entry.id;
   s.triangle_object.assign(s.triangles.size(), 0);
   return s;
