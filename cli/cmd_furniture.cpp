@@ -30,7 +30,7 @@ struct Options {
   bool json_out = false;
 };
 
-std::string metres(double v) {
+std::string two_decimals(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);
   return b;
@@ -156,12 +156,12 @@ int run(const Options& o) {
             e.goal.empty() ? "-" : e.goal,
             std::string(to_string(e.kind)) + (e.category.empty() ? "" : " " + e.category) +
                 (e.rule.empty() ? "" : " (" + e.rule + ")"),
-            metres(e.width) + " x " + metres(e.height) + " x " + metres(e.depth),
+            two_decimals(e.width) + " x " + two_decimals(e.height) + " x " + two_decimals(e.depth),
             e.creator};
         if (o.load) {
           const auto& [tris, secs] = loaded.at(c.path + "#" + std::to_string(e.index));
           r.push_back(std::to_string(tris));
-          r.push_back(metres(1000.0 * secs));
+          r.push_back(two_decimals(1000.0 * secs));
         }
         t.add_row(r);
       }

@@ -148,8 +148,8 @@ TEST(Inflate, IncrementalEqualsAFullInflationAfterEachChange) {
     if (kind == 0) {  // a new window
       g = Grid<uint8_t>(40 + static_cast<int>(rng() % 30), 30 + static_cast<int>(rng() % 30), 0);
       for (auto& v : g.data) v = rng() % 11 == 0;
-    } else if (kind == 1) {
-      radius = radius == 1.8 ? 3.5 : 1.8;
+    } else if (kind == 1) {  // the radii of the agents, a sub-cell one, and none
+      radius = radius == 1.8 ? 3.5 : radius == 3.5 ? 0.5 : radius == 0.5 ? 0.0 : 1.8;
     } else if (kind >= 3) {  // a few cells flip, anywhere (borders included)
       const int n = 1 + static_cast<int>(rng() % 6);
       for (int k = 0; k < n; ++k) {

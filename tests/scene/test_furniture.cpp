@@ -50,8 +50,9 @@ void write_catalogue_zip(const fs::path& path,
 const char* kFurnitureTetraObj =
     "mtllib tetra.mtl\n"
     "v 0 0 0\nv 2 0 0\nv 0 1 0\nv 0 0 4\n"
+    "vn 1 0 0\n"
     "usemtl wood\n"
-    "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    "f 1//1 3//1 2//1\nf 1//1 2//1 4//1\nf 1//1 4//1 3//1\nf 2//1 3//1 4//1\n";
 const char* kFurnitureTetraMtl = "newmtl wood\nKd 0.6 0.4 0.2\n";
 
 std::string furniture_properties() {
@@ -187,6 +188,8 @@ TEST(Furniture, ReadsACatalogueAndScalesItsModelsToTheirStatedSize) {
   EXPECT_TRUE(has_vertex_near(t, {-0.2f, 0.8f, -0.35f}));  // (0, 1, 0)
   EXPECT_TRUE(has_vertex_near(t, {-0.2f, 0.f, 0.35f}));    // (0, 0, 4)
   for (int32_t o : t.triangle_object) EXPECT_EQ(o, 0);
+  ASSERT_FALSE(t.normals.empty());  // the OBJ's one normal, +x: a per-axis scale keeps it
+  for (const Vec3f& n : t.normals) EXPECT_NEAR((n - Vec3f(1, 0, 0)).norm(), 0.f, 1e-5f);
 
   // The stand: rotated first, (x, y, z) -> (z, y, -x), so the (2, 0, 0) corner goes to (0, 0,
   // -2), the low-x, low-z corner of a (4, 1, 2) box, then scaled to 1.2 x 0.6 x 0.5.
@@ -194,7 +197,9 @@ TEST(Furniture, ReadsACatalogueAndScalesItsModelsToTheirStatedSize) {
   EXPECT_TRUE(has_vertex_near(s, {-0.6f, 0.f, -0.25f}));  // from (2, 0, 0)
   EXPECT_TRUE(has_vertex_near(s, {0.6f, 0.f, 0.25f}));    // from (0, 0, 4)
   EXPECT_TRUE(has_vertex_near(s, {-0.6f, 0.6f, 0.25f}));  // from (0, 1, 0)
-  for (const Vec3f& n : s.normals) EXPECT_NEAR(n.norm(), 1.f, 1e-5f);
+  // +x rotated: (x, y, z) -> (z, y, -x) takes it to -z.
+  ASSERT_FALSE(s.normals.empty());
+  for (const Vec3f& n : s.normals) EXPECT_NEAR((n - Vec3f(0, 0, -1)).norm(), 0.f, 1e-5f);
   fs::remove_all(dir);
 }
 

@@ -29,9 +29,6 @@ struct PointClassifier {
   float floor_y, h_floor, h_top, h_drop;
 };
 
-// Per used point, in row-major order: its bin over the horizontal angle, its squared horizontal
-// distance, and its kind: 0 = skipped (clipped near), 1 = free up to it (clipped far, or not an
-// obstacle), 2 = an obstacle point.
 // One used point: its bin over the horizontal angle, its squared horizontal distance, and its
 // kind: 0 = skipped (clipped near), 1 = free up to it (clipped far, or not an obstacle), 2 = an
 // obstacle point.
@@ -53,6 +50,7 @@ inline void classify_point(const PointClassifier& c, const MapPoint& p, int32_t&
   kind = (p.flags & kPointClippedNear) ? 0 : (p.flags & kPointClippedFar) ? 1 : obstacle ? 2 : 1;
 }
 
+// classify_point for every used point, in row-major order.
 template <bool kTan>
 void classify_points(const PointClassifier c, const PointRows& in, int32_t* __restrict bin,
                      float* __restrict d2, uint8_t* __restrict kind) {

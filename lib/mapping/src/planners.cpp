@@ -107,7 +107,12 @@ void IncrementalInflater::run(const Grid<uint8_t>& blocked, double radius_cells,
   }
   last_recomputed_ = 0;
   if (r1 >= 0) {
-    const int rad = radius_cells > 0.0 ? static_cast<int>(std::floor(radius_cells + 1e-9)) : 0;
+    // The disc's reach, as Inflater::run draws it: its widest row and its height.
+    const int rad =
+        radius_cells > 0.0
+            ? std::max(static_cast<int>(std::floor(radius_cells + 1e-9)),
+                       static_cast<int>(std::floor(std::sqrt(radius_cells * radius_cells) + 1e-9)))
+            : 0;
     // V: the cells whose disc meets the changed box; S: every cell some cell of V reads.
     const int vr0 = std::max(0, r0 - rad), vr1 = std::min(rows - 1, r1 + rad);
     const int vc0 = std::max(0, c0 - rad), vc1 = std::min(cols - 1, c1 + rad);

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -140,15 +141,20 @@ class ZipArchive {
     constexpr zip_uint64_t kMaxBytes = zip_uint64_t{256} << 20;
     if (st.size > kMaxBytes)
       throw InputError(path_, name, "over 256 MiB uncompressed: not a furniture file");
+    std::string bytes(static_cast<size_t>(st.size), '\0');  // before the handle: no leak
     zip_file_t* f = zip_fopen(z_, name.c_str(), 0);
     if (f == nullptr)
       throw InputError(path_, name, std::string("cannot open: ") + zip_strerror(z_));
-    std::string bytes(static_cast<size_t>(st.size), '\0');
     const zip_int64_t got = bytes.empty() ? 0 : zip_fread(f, bytes.data(), st.size);
-    const std::string why = got < 0 ? zip_file_strerror(f) : "";
+    // One byte more must give end of file: libzip checks the CRC there, and an entry longer
+    // than it declared is caught.
+    char extra = 0;
+    const zip_int64_t more = got < 0 ? 0 : zip_fread(f, &extra, 1);
+    const std::string why = got < 0 || more < 0 ? zip_file_strerror(f) : "";
     zip_fclose(f);
-    if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
-      throw InputError(path_, name, "cannot read: " + (why.empty() ? "truncated" : why));
+    if (got < 0 || more < 0 || static_cast<zip_uint64_t>(got) != st.size || more != 0)
+      throw InputError(path_, name,
+                       "cannot read: " + (why.empty() ? "not the size it declares" : why));
     return bytes;
   }
 
@@ -191,10 +197,23 @@ class ZipStream : public Assimp::IOStream {
     return n;
   }
   size_t Write(const void*, size_t, size_t) override { return 0; }
+  // As assimp's own streams: SET from the start; END back from the end (MemoryIOStream); CUR by
+  // a signed offset passed as size_t (DefaultIOStream hands it to fseek as a long), so a
+  // backward seek is (size_t)-k.
   aiReturn Seek(size_t offset, aiOrigin origin) override {
-    const size_t base = origin == aiOrigin_SET ? 0 : origin == aiOrigin_CUR ? pos_ : bytes_.size();
-    if (offset > bytes_.size() - std::min(base, bytes_.size())) return aiReturn_FAILURE;
-    pos_ = base + offset;
+    const size_t n = bytes_.size();
+    if (origin == aiOrigin_SET) {
+      if (offset > n) return aiReturn_FAILURE;
+      pos_ = offset;
+    } else if (origin == aiOrigin_END) {
+      if (offset > n) return aiReturn_FAILURE;
+      pos_ = n - offset;
+    } else {
+      const auto d = static_cast<std::ptrdiff_t>(offset);
+      const auto at = static_cast<std::ptrdiff_t>(pos_) + d;
+      if (at < 0 || at > static_cast<std::ptrdiff_t>(n)) return aiReturn_FAILURE;
+      pos_ = static_cast<size_t>(at);
+    }
     return aiReturn_SUCCESS;
   }
   size_t Tell() const override { return pos_; }
@@ -421,13 +440,20 @@ Scene FurnitureCatalog::load_model(const FurnitureEntry& entry) const {
                            static_cast<float>((p.y() - lo.y()) * scale.y()),
                            static_cast<float>((p.z() - centre.z()) * scale.z()));
   }
-  // Normals: rotated, then through the inverse scale (the inverse transpose of a diagonal).
+  // Normals: through the inverse transpose of (scale * r); r need not be a rotation.
+  const Eigen::Matrix3d m = scale.asDiagonal() * r;
+  const Eigen::Matrix3d normal_map = m.inverse().transpose();
+  const bool invertible = std::isfinite(m.determinant()) && std::abs(m.determinant()) > 1e-300 &&
+                          normal_map.allFinite();
   for (Vec3f& n : s.normals) {
-    Eigen::Vector3d v = r * n.cast<double>();
-    v = v.cwiseQuotient(scale);
+    const Eigen::Vector3d v =
+        invertible ? Eigen::Vector3d(normal_map * n.cast<double>()) : Eigen::Vector3d::Zero();
     const double len = v.norm();
-    n = len > 0.0 ? Vec3f((v / len).cast<float>()) : Vec3f(Vec3f::Zero());
+    n = len > 0.0 && std::isfinite(len) ? Vec3f((v / len).cast<float>()) : Vec3f(Vec3f::Zero());
   }
+  // A mirroring transform turns the triangles inside out: keep them facing outwards.
+  if (m.determinant() < 0.0)
+    for (Vec3i& t : s.triangles) std::swap(t[1], t[2]);
   for (const Vec3f& p : s.positions)
     if (!p.allFinite())
       throw InputError(display, "", "its rotation and size give coordinates that are not finite");

@@ -86,7 +86,7 @@ class PlanningGrid {
   /// One per grid it fills: each recomputes only around the cells blocked() changed in since
   /// its last call (same window and radius), so a step that adds few obstacles costs little.
   IncrementalInflater inflater_, clear_inflater_;
-  FastMarching fm_;           ///< likewise
+  FastMarching fm_;           ///< buffers reused step after step
   FastMarching agent_front_;  ///< the agent's field, settled on demand
 };
 

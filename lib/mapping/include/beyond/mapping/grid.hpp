@@ -45,7 +45,7 @@ struct MapPose {
 
 /// static_cast<int>(std::floor(v)) for a finite v within int's range, in three instructions:
 /// x86-64 without SSE4.1 has no floor instruction, so std::floor is a dozen, and the maps take
-/// the cell of every point. Exact: the truncation is one less than it only where v is below it.
+/// the cell of every point. Exact: the floor is one less than the truncation where v is below it.
 inline int floor_to_int(float v) {
   const int i = static_cast<int>(v);
   return i - (v < static_cast<float>(i) ? 1 : 0);
