@@ -258,7 +258,7 @@ TEST(Furniture, ListsTheCataloguesOfAFolderInOrder) {
 TEST(Furniture, DebiansCataloguesHoldEveryGoalClassAndTheirModelsLoad) {
   // Real data: Debian's sweethome3d-furniture (make deps installs it).
   const fs::path dir = default_furniture_dir();
-  if (dir.empty()) GTEST_SKIP() << "sweethome3d-furniture is not installed";
+  ASSERT_FALSE(dir.empty()) << "sweethome3d-furniture is not installed (make deps installs it)";
   std::map<std::string, int> per_class;
   size_t entries = 0;
   std::set<std::string> loaded;

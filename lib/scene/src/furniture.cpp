@@ -113,16 +113,25 @@ std::string properties_unescape(const std::string& raw, const std::string& file,
 
 class ZipArchive {
  public:
+  /// Opens the archive at `path`.
   explicit ZipArchive(const fs::path& path) : path_(path.string()) {
     int code = 0;
     z_ = zip_open(path_.c_str(), ZIP_RDONLY, &code);
+    if (z_ == nullptr) fail(code);
+  }
+  /// Opens an archive already in memory (`bytes` must outlive it); `path` names it in errors.
+  ZipArchive(const std::string& bytes, const fs::path& path) : path_(path.string()) {
+    zip_error_t err;
+    zip_error_init(&err);
+    zip_source_t* src = zip_source_buffer_create(bytes.data(), bytes.size(), 0, &err);
+    if (src != nullptr) z_ = zip_open_from_source(src, ZIP_RDONLY, &err);
     if (z_ == nullptr) {
-      zip_error_t err;
-      zip_error_init_with_code(&err, code);
-      const std::string why = zip_error_strerror(&err);
+      if (src != nullptr) zip_source_free(src);  // not taken over by a failed open
+      const int code = zip_error_code_zip(&err);
       zip_error_fini(&err);
-      throw InputError(path_, "", "not a furniture catalogue (a zip archive): " + why);
+      fail(code);
     }
+    zip_error_fini(&err);
   }
   ~ZipArchive() {
     if (z_ != nullptr) zip_discard(z_);  // read-only: nothing to write back
@@ -161,28 +170,23 @@ class ZipArchive {
   const std::string& path() const { return path_; }
 
  private:
+  [[noreturn]] void fail(int code) const {
+    zip_error_t err;
+    zip_error_init_with_code(&err, code);
+    const std::string why = zip_error_strerror(&err);
+    zip_error_fini(&err);
+    throw InputError(path_, "", "not a furniture catalogue (a zip archive): " + why);
+  }
+
   std::string path_;
   zip_t* z_ = nullptr;
 };
 
-// An archive path without a leading slash, with "." and ".." resolved and / as the separator.
+// An archive path: / as the separator, "." and ".." resolved (std::filesystem), no leading /.
 std::string archive_path(const std::string& p) {
   std::string s = p;
   std::replace(s.begin(), s.end(), '\\', '/');
-  std::vector<std::string> parts;
-  std::stringstream in(s);
-  std::string part;
-  while (std::getline(in, part, '/')) {
-    if (part.empty() || part == ".") continue;
-    if (part == "..") {
-      if (!parts.empty()) parts.pop_back();
-      continue;
-    }
-    parts.push_back(part);
-  }
-  std::string out;
-  for (const std::string& x : parts) out += (out.empty() ? "" : "/") + x;
-  return out;
+  return fs::path(s).lexically_normal().relative_path().generic_string();
 }
 
 // assimp's file access through the archive: the OBJ, then the MTL it names beside it.
@@ -335,8 +339,9 @@ FurnitureCatalog FurnitureCatalog::read(const fs::path& sh3f, const NamePatternT
     throw InputError(sh3f.string(), "", "is a folder, not a furniture catalogue (.sh3f)");
   FurnitureCatalog cat;
   cat.path = sh3f.string();
-  cat.content_hash = hex_digits(fnv1a64(read_file(sh3f)));
-  const ZipArchive zip(sh3f);
+  const std::string bytes = read_file(sh3f);  // read once: hashed, then opened from memory
+  cat.content_hash = hex_digits(fnv1a64(bytes));
+  const ZipArchive zip(bytes, sh3f);
   const std::string props_name = "PluginFurnitureCatalog.properties";
   if (!zip.has(props_name))
     throw InputError(cat.path, props_name, "not in the archive: not a furniture catalogue");
