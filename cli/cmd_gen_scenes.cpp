@@ -1,12 +1,16 @@
-// beyond gen-scenes --out DIR --count N --seed S [--train K] [--prefix house]: writes N procedural
+// beyond gen-scenes --out DIR --count N --seed S [--train K] [--prefix house]
+//                   [--furniture PATH]... [--furniture-max-triangles T]: writes N procedural
 // houses <prefix>_<ii> (each a .glb plus its semantic sidecar, house i seeded with
-// derive_seed(S, i)) and DIR/manifest.json; the last K houses form the "train" split.
+// derive_seed(S, i)) and DIR/manifest.json; the last K houses form the "train" split. With
+// --furniture, goal-class objects are real Sweet Home 3D models from those catalogues, and the
+// manifest credits each model and records the catalogues' content hashes.
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
 #include <beyond/core/io.hpp>
 #include <beyond/core/log.hpp>
 #include <beyond/core/rng.hpp>
+#include <beyond/scene/furniture.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/procgen.hpp>
 
@@ -14,7 +18,9 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace beyond::cli {
 namespace {
@@ -25,7 +31,38 @@ struct Options {
   uint64_t seed = 1;
   int train = 0;
   std::string prefix = "house";
+  std::vector<std::string> furniture;
+  size_t furniture_max_triangles = FurnitureLibrary::Options{}.max_triangles;
+  double furniture_max_stretch = FurnitureLibrary::Options{}.max_stretch;
+  bool furniture_options_given = false;
 };
+
+ordered_json furniture_json(const FurnitureLibrary& lib) {
+  ordered_json cats = ordered_json::array();
+  for (const FurnitureCatalog& c : lib.catalogues())
+    cats.push_back({{"file", fs::path(c.path).filename().string()},
+                    {"id", c.id},
+                    {"name", c.name},
+                    {"version", c.version},
+                    {"license", c.license},
+                    {"content_hash", c.content_hash}});
+  return {{"hash", lib.hash()},
+          {"max_triangles", lib.options().max_triangles},
+          {"max_stretch", lib.options().max_stretch},
+          {"catalogues", cats}};
+}
+
+ordered_json credits_json(const std::vector<FurnitureCredit>& credits) {
+  ordered_json out = ordered_json::array();
+  for (const FurnitureCredit& c : credits)
+    out.push_back({{"object", c.object},
+                   {"model", c.model},
+                   {"name", c.name},
+                   {"creator", c.creator},
+                   {"license", c.license},
+                   {"catalogue", c.catalogue}});
+  return out;
+}
 
 std::string scene_name(const std::string& prefix, int i, int count) {
   int digits = 2;
@@ -57,6 +94,21 @@ int run(const Options& o) {
   for (char c : o.prefix)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
       throw UsageError("--prefix may only hold letters, digits, '_', '-' and '.'");
+  if (o.furniture_options_given && o.furniture.empty())
+    throw UsageError("--furniture-max-triangles and --furniture-max-stretch need --furniture");
+  if (o.furniture_max_triangles < 12)
+    throw UsageError("--furniture-max-triangles must be at least 12");
+  if (!(o.furniture_max_stretch >= 0.0) || !std::isfinite(o.furniture_max_stretch))
+    throw UsageError("--furniture-max-stretch must be a number >= 0");
+  // Catalogues are read before anything is written, so a bad one leaves the folder untouched.
+  std::optional<FurnitureLibrary> furniture;
+  if (!o.furniture.empty()) {
+    std::vector<fs::path> paths(o.furniture.begin(), o.furniture.end());
+    FurnitureLibrary::Options fo;
+    fo.max_triangles = o.furniture_max_triangles;
+    fo.max_stretch = o.furniture_max_stretch;
+    furniture.emplace(FurnitureLibrary::open(paths, fo));
+  }
   const fs::path dir(o.out);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -67,11 +119,16 @@ int run(const Options& o) {
   Progress progress("gen-scenes", static_cast<uint64_t>(o.count));
   for (int i = 0; i < o.count; ++i) {
     const std::string id = scene_name(o.prefix, i, o.count);
-    const Scene scene = generate_house(id, derive_seed(o.seed, static_cast<uint64_t>(i)), settings);
+    const uint64_t seed = derive_seed(o.seed, static_cast<uint64_t>(i));
+    std::vector<FurnitureCredit> credits;
+    const Scene scene = furniture ? generate_house(id, seed, settings, *furniture, &credits)
+                                  : generate_house(id, seed, settings);
     save_scene(scene, dir);
-    char line[160];
-    std::snprintf(line, sizeof line, "%s: %zu rooms, %.1f m², %zu objects, %zu triangles",
-                  id.c_str(), scene.rooms.size(), floor_area(scene), scene.objects.size(),
+    char line[200];
+    char models[40] = "";
+    if (furniture) std::snprintf(models, sizeof models, " (%zu real models)", credits.size());
+    std::snprintf(line, sizeof line, "%s: %zu rooms, %.1f m², %zu objects%s, %zu triangles",
+                  id.c_str(), scene.rooms.size(), floor_area(scene), scene.objects.size(), models,
                   scene.num_triangles());
     log_info(line);
     ordered_json entry;
@@ -79,6 +136,7 @@ int run(const Options& o) {
     entry["split"] = i >= o.count - o.train ? "train" : "test";
     entry["mesh"] = id + ".glb";
     entry["semantic"] = id + ".semantic.json";
+    if (furniture) entry["furniture"] = credits_json(credits);
     scenes.push_back(entry);
     progress.add(1, id);
   }
@@ -86,6 +144,11 @@ int run(const Options& o) {
   manifest["format"] = "beyond-dataset/1";
   manifest["generator"] = "beyond gen-scenes";
   manifest["seed"] = o.seed;
+  if (furniture) {
+    manifest["furniture"] = furniture_json(*furniture);
+    for (const auto& [model, why] : furniture->skipped())
+      log_info("furniture: left out " + model + ": " + why);
+  }
   manifest["scenes"] = scenes;
   write_json(dir / "manifest.json", manifest);
   progress.finish();
@@ -107,5 +170,20 @@ BEYOND_COMMAND(gen_scenes, "gen-scenes",
                                 "How many of the last houses form the train split")
                      ->capture_default_str();
                  sub.add_option("--prefix", o->prefix, "Scene id prefix")->capture_default_str();
+                 sub.add_option("--furniture", o->furniture,
+                                "Sweet Home 3D catalogue (.sh3f) or folder of them; repeatable. "
+                                "Goal-class objects become real models from them (Debian's "
+                                "sweethome3d-furniture: /usr/share/sweethome3d/furniture); "
+                                "default: none, every object is boxes");
+                 sub.add_option("--furniture-max-triangles", o->furniture_max_triangles,
+                                "Models with more triangles are not used (at least 12)")
+                     ->capture_default_str()
+                     ->each([o](const std::string&) { o->furniture_options_given = true; });
+                 sub.add_option("--furniture-max-stretch", o->furniture_max_stretch,
+                                "An object keeps its boxes when its class's best model would be "
+                                "stretched more than this on some axis: |ln(object size / model "
+                                "size)|")
+                     ->capture_default_str()
+                     ->each([o](const std::string&) { o->furniture_options_given = true; });
                  return [o] { return beyond::cli::run(*o); };
                });

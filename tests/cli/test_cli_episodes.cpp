@@ -87,6 +87,42 @@ TEST(CliEpisodes, DemoPipelineEndToEnd) {
   EXPECT_TRUE(fs::exists(w / "episodes" / "summary.json"));
 }
 
+TEST(CliEpisodes, FurnishedHousesCreditTheirModelsAndMakeEpisodes) {
+  // Real data: Debian's sweethome3d-furniture (make deps installs it).
+  const fs::path furniture = "/usr/share/sweethome3d/furniture";
+  size_t catalogues = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(furniture, ec))
+    catalogues += e.path().extension() == ".sh3f";
+  ASSERT_GT(catalogues, 0u) << "sweethome3d-furniture is not installed (make deps does it)";
+  const fs::path w = work();
+  const std::string gen = "-q gen-scenes --count 1 --seed 5 --furniture " + furniture.string();
+  ASSERT_EQ(run(gen + " --out " + (w / "a").string()).rc, 0);
+  ASSERT_EQ(run(gen + " --out " + (w / "b").string()).rc, 0);
+  EXPECT_EQ(read_file(w / "a" / "house_00.glb"), read_file(w / "b" / "house_00.glb"));
+
+  const json m = read_json(w / "a" / "manifest.json");
+  ASSERT_TRUE(m.contains("furniture"));
+  EXPECT_EQ(m["furniture"]["hash"].get<std::string>().size(), 16u);
+  EXPECT_EQ(m["furniture"]["catalogues"].size(), catalogues);
+  const json& credits = m["scenes"][0]["furniture"];
+  ASSERT_GT(credits.size(), 10u);
+  for (const json& c : credits) {
+    EXPECT_FALSE(c["license"].get<std::string>().empty()) << c.dump();
+    EXPECT_NE(c["model"].get<std::string>().find('#'), std::string::npos) << c.dump();
+  }
+  // Without --furniture, no such keys.
+  ASSERT_EQ(run("-q gen-scenes --count 1 --seed 5 --out " + (w / "c").string()).rc, 0);
+  EXPECT_FALSE(read_json(w / "c" / "manifest.json").contains("furniture"));
+
+  // The real models stand on a navmesh that episodes come from, for every class in the house.
+  const CliResult eps = run("gen-episodes --scenes " + (w / "a").string() + " --spec " + kDemoSpec +
+                            " --per-class 2 --out " + (w / "episodes").string() + " --cache " +
+                            (w / "cache").string() + " --json");
+  ASSERT_EQ(eps.rc, 0) << eps.err;
+  EXPECT_GT(json::parse(eps.out)["episodes"].get<int>(), 0);
+}
+
 TEST(CliEpisodes, BadInputIsOneLineExitTwoAndNoOutput) {
   const fs::path w = work();
   const fs::path out = w / "never";

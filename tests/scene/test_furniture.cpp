@@ -4,6 +4,7 @@
 #include <beyond/core/error.hpp>
 #include <beyond/core/io.hpp>
 #include <beyond/scene/furniture.hpp>
+#include <beyond/scene/procgen.hpp>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -190,6 +191,11 @@ TEST(Furniture, ReadsACatalogueAndScalesItsModelsToTheirStatedSize) {
   for (int32_t o : t.triangle_object) EXPECT_EQ(o, 0);
   ASSERT_FALSE(t.normals.empty());  // the OBJ's one normal, +x: a per-axis scale keeps it
   for (const Vec3f& n : t.normals) EXPECT_NEAR((n - Vec3f(1, 0, 0)).norm(), 0.f, 1e-5f);
+  // Colours from the MTL's diffuse colour (the OBJ has no texture): Kd 0.6 0.4 0.2 is a display
+  // (sRGB) colour, stored as linear light.
+  ASSERT_EQ(t.colors.size(), t.positions.size());
+  for (const Vec3f& c : t.colors)
+    EXPECT_NEAR((c - Vec3f(0.3185468f, 0.1328683f, 0.0331048f)).norm(), 0.f, 1e-6f);
 
   // The stand: rotated first, (x, y, z) -> (z, y, -x), so the (2, 0, 0) corner goes to (0, 0,
   // -2), the low-x, low-z corner of a (4, 1, 2) box, then scaled to 1.2 x 0.6 x 0.5.
@@ -200,6 +206,59 @@ TEST(Furniture, ReadsACatalogueAndScalesItsModelsToTheirStatedSize) {
   // +x rotated: (x, y, z) -> (z, y, -x) takes it to -z.
   ASSERT_FALSE(s.normals.empty());
   for (const Vec3f& n : s.normals) EXPECT_NEAR((n - Vec3f(0, 0, -1)).norm(), 0.f, 1e-5f);
+  fs::remove_all(dir);
+}
+
+TEST(Furniture, VertexColoursComeFromTheMaterialsTextureInTheArchive) {
+  // A quad on a 2 x 2 texture (a PPM, which OpenCV decodes; rows top to bottom: red, green /
+  // dark blue, white), its corners at uv (0.25 | 0.75, 0.25 | 0.75): assimp's uv origin is the
+  // bottom-left, so v = 0.75 is the top row. A second material names a texture that is not in
+  // the archive and keeps its diffuse colour; a third names its texture by an absolute path of
+  // the author's machine, found by its file name beside the model.
+  const std::string obj =
+      "mtllib quad.mtl\n"
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 3 0 0\nv 3 1 0\n"
+      "vt 0.25 0.25\nvt 0.75 0.25\nvt 0.75 0.75\nvt 0.25 0.75\n"
+      "usemtl tex\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"
+      "usemtl gone\nf 5/1 6/1 7/1\n"
+      "usemtl abs\nf 5/3 6/3 7/3\n";
+  const std::string mtl =
+      "newmtl tex\nKd 1 1 1\nmap_Kd textures/four.ppm\n"
+      "newmtl gone\nKd 0.25 0.5 1\nmap_Kd textures/missing.png\n"
+      "newmtl abs\nKd 0 0 0\nmap_Kd C:\\Users\\someone\\four.ppm\n";
+  std::string ppm = "P6\n2 2\n255\n";
+  ppm += std::string("\xff\x00\x00\x00\xff\x00\x00\x00\x80\xff\xff\xff", 12);
+  const std::string props =
+      "id=T\nname=T\nlicense=CC0\n"
+      "id#1=T#q\nname#1=Chair\nmodel#1=q/quad.obj\nwidth#1=300\ndepth#1=10\nheight#1=100\n";
+  const fs::path dir = furniture_temp_dir("texture");
+  write_catalogue_zip(dir / "t.sh3f", {{"PluginFurnitureCatalog.properties", props},
+                                       {"q/quad.obj", obj},
+                                       {"q/quad.mtl", mtl},
+                                       {"q/textures/four.ppm", ppm},
+                                       {"q/four.ppm", ppm}});
+  const FurnitureCatalog cat = FurnitureCatalog::read(dir / "t.sh3f");
+  const Scene s = cat.load_model(cat.entries.at(0));
+  ASSERT_EQ(s.colors.size(), s.positions.size());
+  ASSERT_EQ(s.triangles.size(), 4u);
+  // After centring x spans [-1.5, 1.5] (the OBJ's 0..3); sRGB 128 is linear 0.2158605.
+  const Vec3f red(1, 0, 0), green(0, 1, 0), blue(0, 0, 0.2158605f), white(1, 1, 1);
+  std::set<int> corners_seen;
+  for (int t = 0; t < 2; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<size_t>(s.triangles[static_cast<size_t>(t)][k]);
+      const bool left = s.positions[v].x()<-1.f, top = s.positions[v].y()> 0.5f;
+      const Vec3f want = top ? (left ? red : green) : (left ? blue : white);
+      EXPECT_NEAR((s.colors[v] - want).norm(), 0.f, 1e-5f) << "vertex " << v;
+      corners_seen.insert(2 * top + left);
+    }
+  EXPECT_EQ(corners_seen.size(), 4u);
+  for (int k = 0; k < 3; ++k) {
+    const auto gone = static_cast<size_t>(s.triangles[2][k]);
+    EXPECT_NEAR((s.colors[gone] - Vec3f(0.0508761f, 0.2140411f, 1.f)).norm(), 0.f, 1e-6f);
+    const auto abs = static_cast<size_t>(s.triangles[3][k]);  // uv (0.75, 0.75): top right
+    EXPECT_NEAR((s.colors[abs] - green).norm(), 0.f, 1e-6f);
+  }
   fs::remove_all(dir);
 }
 
@@ -290,4 +349,218 @@ TEST(Furniture, DebiansCataloguesHoldEveryGoalClassAndTheirModelsLoad) {
   for (const char* goal :
        {"chair", "couch", "bed", "toilet", "tv", "refrigerator", "potted plant", "dining table"})
     EXPECT_GT(per_class[goal], 0) << goal << " has no model in Debian's catalogues";
+}
+
+namespace {
+
+// A wedge in [0, 1]^3, tall at z = 0 and low at z = 1: after load_model its tall back is at -z,
+// its front (the side a user faces, Sweet Home 3D's and the shapes' convention) at +z. 8
+// triangles; `extra` appends a tetrahedron (4 more) to make a heavier model.
+std::string wedge_obj(bool extra) {
+  std::string o =
+      "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nv 0 1 0\nv 1 1 0\n"
+      "f 1 2 3\nf 1 3 4\n"   // bottom
+      "f 1 5 6\nf 1 6 2\n"   // back
+      "f 4 3 6\nf 4 6 5\n"   // slope
+      "f 1 4 5\nf 2 6 3\n";  // sides
+  if (extra)
+    o += "v 0.4 0 0.4\nv 0.6 0 0.4\nv 0.4 0.2 0.4\nv 0.4 0 0.6\nf 7 9 8\nf 7 8 10\nf 7 10 9\nf 8 9 "
+         "10\n";
+  return o;
+}
+
+// Chairs, couches (8 triangles each) and beds (12) as wedges.
+fs::path write_wedge_catalogue(const fs::path& dir) {
+  const std::string props =
+      "id=Wedges\nname=Wedges\nlicense=Public domain\n"
+      "id#1=W#chair\nname#1=Chair\ncreator#1=Someone\nmodel#1=w/wedge.obj\n"
+      "width#1=45\ndepth#1=45\nheight#1=90\n"
+      "id#2=W#couch\nname#2=Sofa\nmodel#2=w/wedge.obj\nwidth#2=200\ndepth#2=90\nheight#2=85\n"
+      "id#3=W#bed\nname#3=Bed\nmodel#3=w/heavy.obj\nwidth#3=160\ndepth#3=210\nheight#3=90\n";
+  const fs::path f = dir / "wedges.sh3f";
+  write_catalogue_zip(f, {{"PluginFurnitureCatalog.properties", props},
+                          {"w/wedge.obj", wedge_obj(false)},
+                          {"w/heavy.obj", wedge_obj(true)}});
+  return f;
+}
+
+std::map<int, std::vector<size_t>> triangles_by_object(const Scene& s) {
+  std::map<int, std::vector<size_t>> out;
+  for (size_t t = 0; t < s.triangles.size(); ++t) out[s.triangle_object[t]].push_back(t);
+  return out;
+}
+
+// Where an object's tall part is: the mean (x, z) of its vertices above 90 % of its height,
+// relative to its box centre.
+Vec2f tall_side(const Scene& s, const std::vector<size_t>& tris, const Aabb& box) {
+  const float cut = box.lo.y() + 0.9f * (box.hi.y() - box.lo.y());
+  std::set<int> tall;  // each vertex once, however many triangles share it
+  for (size_t t : tris)
+    for (int k = 0; k < 3; ++k)
+      if (s.positions[static_cast<size_t>(s.triangles[t][k])].y() >= cut)
+        tall.insert(s.triangles[t][k]);
+  Vec2f sum = Vec2f::Zero();
+  for (int v : tall)
+    sum += Vec2f(s.positions[static_cast<size_t>(v)].x(), s.positions[static_cast<size_t>(v)].z());
+  const auto n = tall.size();
+  if (n == 0) return Vec2f::Zero();
+  return sum / static_cast<float>(n) -
+         Vec2f(0.5f * (box.lo.x() + box.hi.x()), 0.5f * (box.lo.z() + box.hi.z()));
+}
+
+}  // namespace
+
+TEST(FurnishedHouse, GoalObjectsBecomeRealModelsInTheSamePlaceFacingTheSameWay) {
+  const fs::path dir = furniture_temp_dir("house");
+  FurnitureLibrary::Options opt;
+  opt.max_triangles = 10;  // the 12-triangle bed model is left out
+  const FurnitureLibrary lib = FurnitureLibrary::open({write_wedge_catalogue(dir)}, opt);
+  ASSERT_EQ(lib.models_of("chair").size(), 1u);
+  ASSERT_EQ(lib.models_of("couch").size(), 1u);
+  ASSERT_EQ(lib.models_of("bed").size(), 1u);
+  EXPECT_TRUE(lib.models_of("toilet").empty());
+
+  const uint64_t seed = 7;
+  const Scene plain = generate_house("h", seed);
+  std::vector<FurnitureCredit> credits;
+  const Scene real = generate_house("h", seed, {}, lib, &credits);
+
+  // The same house: rooms, doors and objects (ids, names, categories, rooms, boxes).
+  ASSERT_EQ(real.objects.size(), plain.objects.size());
+  EXPECT_EQ(real.rooms.size(), plain.rooms.size());
+  EXPECT_EQ(real.doors.size(), plain.doors.size());
+  const auto plain_tris = triangles_by_object(plain), real_tris = triangles_by_object(real);
+  EXPECT_EQ(real_tris.at(0).size(), plain_tris.at(0).size());  // structure untouched
+  std::map<std::string, int> placed;
+  size_t next_credit = 0;
+  for (size_t i = 0; i < plain.objects.size(); ++i) {
+    const SceneObject &a = plain.objects[i], &b = real.objects[i];
+    ASSERT_EQ(b.id, a.id);
+    EXPECT_EQ(b.name, a.name);
+    EXPECT_EQ(b.category, a.category);
+    EXPECT_EQ(b.room_id, a.room_id);
+    for (int k = 0; k < 3; ++k) {  // a model fills the object's box exactly
+      EXPECT_NEAR(b.box.lo[k], a.box.lo[k], 2e-3f) << a.name;
+      EXPECT_NEAR(b.box.hi[k], a.box.hi[k], 2e-3f) << a.name;
+    }
+    const bool modelled = a.category == "chair" || a.category == "couch";
+    const size_t n = real_tris.at(b.id).size();
+    if (!modelled) {
+      EXPECT_EQ(n, plain_tris.at(a.id).size()) << a.name << " keeps its boxes";
+      continue;
+    }
+    EXPECT_EQ(n, 8u) << a.name << " is the wedge";
+    ++placed[a.category];
+    ASSERT_LT(next_credit, credits.size());
+    const FurnitureCredit& c = credits[next_credit++];
+    EXPECT_EQ(c.object_id, b.id);
+    EXPECT_EQ(c.object, b.name);
+    EXPECT_EQ(c.model, a.category == "chair" ? "W#chair" : "W#couch");
+    EXPECT_EQ(c.license, "Public domain");
+    EXPECT_EQ(c.catalogue, "Wedges");
+    if (a.category == "chair") {
+      EXPECT_EQ(c.creator, "Someone");
+    }
+    // Turned like the boxes it replaces: the wedge's tall back is where the chair's backrest
+    // (or the couch's back) was (stools, with no back, say nothing).
+    const Vec2f was = tall_side(plain, plain_tris.at(a.id), a.box);
+    if (was.norm() < 0.05f) continue;
+    const Vec2f now = tall_side(real, real_tris.at(b.id), b.box);
+    EXPECT_GT(was.normalized().dot(now.normalized()), 0.9f) << a.name;
+  }
+  EXPECT_EQ(next_credit, credits.size());
+  EXPECT_GT(placed["chair"], 0);
+  // Every normal of the house is a unit vector, and a model's (made from its faces: the wedge's
+  // OBJ has none) points out of it after the per-axis scale and the turn.
+  ASSERT_EQ(real.normals.size(), real.positions.size());
+  for (const Vec3f& n : real.normals) ASSERT_NEAR(n.norm(), 1.f, 1e-4f);
+  for (const SceneObject& o : real.objects) {
+    if (o.category != "chair" && o.category != "couch") continue;
+    // The mean of the wedge's corners is inside it, and the wedge is convex: each face, and each
+    // vertex normal (a positive sum of its faces' normals), points away from it.
+    std::set<int> corners;
+    for (size_t t : real_tris.at(o.id))
+      for (int k = 0; k < 3; ++k) corners.insert(real.triangles[t][k]);
+    Vec3f inside = Vec3f::Zero();
+    for (int v : corners) inside += real.positions[static_cast<size_t>(v)];
+    inside /= static_cast<float>(corners.size());
+    for (size_t t : real_tris.at(o.id)) {
+      const Vec3i& tri = real.triangles[t];
+      const Vec3f& a = real.positions[static_cast<size_t>(tri[0])];
+      const Vec3f face = (real.positions[static_cast<size_t>(tri[1])] - a)
+                             .cross(real.positions[static_cast<size_t>(tri[2])] - a);
+      EXPECT_GT(face.dot(a - inside), 0.f) << o.name << ": a face looks into the wedge";
+    }
+    for (int v : corners) {
+      const auto i = static_cast<size_t>(v);
+      EXPECT_GT(real.normals[i].dot(real.positions[i] - inside), 0.f) << o.name << " vertex " << v;
+    }
+  }
+  const auto skipped = lib.skipped();
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_EQ(skipped[0].first, "W#bed");
+  EXPECT_NE(skipped[0].second.find("12 triangles"), std::string::npos) << skipped[0].second;
+
+  // Deterministic, and the library's hash names what the house depends on.
+  const Scene again = generate_house("h", seed, {}, lib, nullptr);
+  EXPECT_EQ(again.positions, real.positions);
+  EXPECT_EQ(again.colors, real.colors);
+  EXPECT_EQ(again.triangles, real.triangles);
+  EXPECT_EQ(lib.hash(), FurnitureLibrary::open({dir / "wedges.sh3f"}, opt).hash());
+  FurnitureLibrary::Options other = opt;
+  other.max_triangles = 20;
+  EXPECT_NE(lib.hash(), FurnitureLibrary::open({dir / "wedges.sh3f"}, other).hash());
+
+  // With no stretch allowed no model fits any object: the house is exactly the one without.
+  other = opt;
+  other.max_stretch = 0.0;
+  const FurnitureLibrary strict = FurnitureLibrary::open({dir / "wedges.sh3f"}, other);
+  EXPECT_NE(strict.hash(), lib.hash());
+  const Scene boxes = generate_house("h", seed, {}, strict, &credits);
+  EXPECT_TRUE(credits.empty());
+  EXPECT_EQ(boxes.positions, plain.positions);
+  EXPECT_EQ(boxes.normals, plain.normals);
+  EXPECT_EQ(boxes.colors, plain.colors);
+  EXPECT_EQ(boxes.triangles, plain.triangles);
+  EXPECT_EQ(boxes.triangle_object, plain.triangle_object);
+  fs::remove_all(dir);
+}
+
+TEST(FurnishedHouse, DebiansModelsFurnishEveryGoalClass) {
+  const fs::path dir = default_furniture_dir();
+  ASSERT_FALSE(dir.empty()) << "sweethome3d-furniture is not installed (make deps installs it)";
+  const FurnitureLibrary lib = FurnitureLibrary::open({dir}, {});
+  std::vector<FurnitureCredit> credits;
+  const Scene plain = generate_house("h", 3);
+  const Scene real = generate_house("h", 3, {}, lib, &credits);
+  const auto plain_tris = triangles_by_object(plain), real_tris = triangles_by_object(real);
+  std::set<int> credited;
+  for (const FurnitureCredit& c : credits) {
+    credited.insert(c.object_id);
+    EXPECT_FALSE(c.license.empty()) << c.model;
+    EXPECT_LE(real_tris.at(c.object_id).size(), lib.options().max_triangles) << c.model;
+  }
+  int goal_objects = 0, facing = 0, facing_ok = 0;
+  for (const SceneObject& o : real.objects) {
+    const std::set<std::string> goals = {"chair", "couch",        "bed",          "toilet",
+                                         "tv",    "refrigerator", "potted plant", "dining table"};
+    if (!goals.count(o.category)) continue;
+    ++goal_objects;
+    EXPECT_TRUE(credited.count(o.id)) << o.name << " is still boxes";
+    if (o.category != "chair" && o.category != "couch") continue;
+    const SceneObject& p = *plain.object(o.id);
+    const Vec2f was = tall_side(plain, plain_tris.at(o.id), p.box);
+    if (was.norm() < 0.05f) continue;
+    ++facing;
+    facing_ok +=
+        was.normalized().dot(tall_side(real, real_tris.at(o.id), o.box).normalized()) > 0.f;
+  }
+  EXPECT_GT(goal_objects, 10);
+  EXPECT_EQ(static_cast<int>(credits.size()), goal_objects);
+  // Most of these OBJs have no normals of their own: the house has a unit normal everywhere.
+  ASSERT_EQ(real.normals.size(), real.positions.size());
+  for (const Vec3f& n : real.normals) ASSERT_NEAR(n.norm(), 1.f, 1e-4f);
+  // Sweet Home 3D models face +z as the shapes do: seats have their backs where the boxes had.
+  EXPECT_GT(facing, 5);
+  EXPECT_EQ(facing_ok, facing);
 }

@@ -15,10 +15,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 
 namespace beyond {
@@ -422,7 +424,8 @@ FurnitureCatalog FurnitureCatalog::read(const fs::path& sh3f, const NamePatternT
 
 Scene FurnitureCatalog::load_model(const FurnitureEntry& entry) const {
   const std::string display = path + ":" + entry.model;
-  Scene s = io_detail::load_assimp_io(entry.model, std::make_unique<ZipIOSystem>(path), display);
+  Scene s = io_detail::load_assimp_io(entry.model, std::make_unique<ZipIOSystem>(path), display,
+                                      /*material_colors=*/true);
   if (s.triangles.empty()) throw InputError(display, "", "the model has no triangles");
   const Eigen::Matrix3d r =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(entry.model_rotation.data());
@@ -462,6 +465,21 @@ Scene FurnitureCatalog::load_model(const FurnitureEntry& entry) const {
   for (const Vec3f& p : s.positions)
     if (!p.allFinite())
       throw InputError(display, "", "its rotation and size give coordinates that are not finite");
+  // Most catalogue OBJs have no normals: area-weighted vertex normals from the faces (outwards
+  // after the winding fix above), so that every vertex of a placed model has a unit normal.
+  if (s.normals.size() != s.positions.size()) {
+    s.normals.assign(s.positions.size(), Vec3f::Zero());
+    for (const Vec3i& t : s.triangles) {
+      const Vec3f& a = s.positions[static_cast<size_t>(t[0])];
+      const Vec3f n = (s.positions[static_cast<size_t>(t[1])] - a)
+                          .cross(s.positions[static_cast<size_t>(t[2])] - a);
+      for (int k = 0; k < 3; ++k) s.normals[static_cast<size_t>(t[k])] += n;
+    }
+    for (Vec3f& n : s.normals) {
+      const float len = n.norm();
+      n = len > 0.f && std::isfinite(len) ? Vec3f(n / len) : Vec3f(Vec3f::UnitY());
+    }
+  }
   s.id = entry.id;
   s.triangle_object.assign(s.triangles.size(), 0);
   return s;
@@ -488,6 +506,103 @@ fs::path default_furniture_dir() {
   for (const auto& de : fs::directory_iterator(debian, ec))
     if (de.path().extension() == ".sh3f") return debian;
   return {};
+}
+
+// --- FurnitureLibrary ---------------------------------------------------------------------------
+
+struct FurnitureLibrary::State {
+  std::vector<FurnitureCatalog> catalogues;
+  Options options;
+  std::map<std::string, std::vector<Ref>> by_goal;
+  mutable std::mutex mutex;
+  /// Loaded models by (catalogue, entry); a null pointer for one left out.
+  mutable std::map<std::pair<int, int>, std::shared_ptr<const Scene>> models;
+  mutable std::vector<std::pair<std::string, std::string>> skipped;
+};
+
+FurnitureLibrary::FurnitureLibrary(std::vector<FurnitureCatalog> catalogues, Options options)
+    : state_(std::make_unique<State>()) {
+  state_->catalogues = std::move(catalogues);
+  state_->options = options;
+  for (size_t c = 0; c < state_->catalogues.size(); ++c) {
+    const auto& entries = state_->catalogues[c].entries;
+    for (size_t e = 0; e < entries.size(); ++e)
+      if (!entries[e].goal.empty())
+        state_->by_goal[entries[e].goal].push_back({static_cast<int>(c), static_cast<int>(e)});
+  }
+}
+
+FurnitureLibrary::FurnitureLibrary(FurnitureLibrary&&) noexcept = default;
+FurnitureLibrary& FurnitureLibrary::operator=(FurnitureLibrary&&) noexcept = default;
+FurnitureLibrary::~FurnitureLibrary() = default;
+
+FurnitureLibrary FurnitureLibrary::open(const std::vector<fs::path>& dirs_or_files,
+                                        Options options) {
+  std::vector<FurnitureCatalog> cats;
+  for (const fs::path& p : dirs_or_files)
+    for (const fs::path& f : list_furniture_catalogues(p))
+      cats.push_back(FurnitureCatalog::read(f));
+  return FurnitureLibrary(std::move(cats), options);
+}
+
+const std::vector<FurnitureCatalog>& FurnitureLibrary::catalogues() const {
+  return state_->catalogues;
+}
+
+const FurnitureLibrary::Options& FurnitureLibrary::options() const {
+  return state_->options;
+}
+
+const std::vector<FurnitureLibrary::Ref>& FurnitureLibrary::models_of(
+    const std::string& goal_class) const {
+  static const std::vector<Ref> kNone;
+  const auto it = state_->by_goal.find(goal_class);
+  return it == state_->by_goal.end() ? kNone : it->second;
+}
+
+const FurnitureCatalog& FurnitureLibrary::catalogue(Ref r) const {
+  return state_->catalogues.at(static_cast<size_t>(r.catalogue));
+}
+
+const FurnitureEntry& FurnitureLibrary::entry(Ref r) const {
+  return catalogue(r).entries.at(static_cast<size_t>(r.entry));
+}
+
+const Scene* FurnitureLibrary::model(Ref r) const {
+  const FurnitureEntry& e = entry(r);  // checks the reference
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  const auto key = std::make_pair(r.catalogue, r.entry);
+  const auto it = state_->models.find(key);
+  if (it != state_->models.end()) return it->second.get();
+  std::shared_ptr<const Scene> m;
+  try {
+    auto s = std::make_shared<Scene>(catalogue(r).load_model(e));
+    if (s->num_triangles() > state_->options.max_triangles)
+      state_->skipped.emplace_back(e.id, std::to_string(s->num_triangles()) +
+                                             " triangles, above the limit of " +
+                                             std::to_string(state_->options.max_triangles));
+    else
+      m = std::move(s);
+  } catch (const InputError& err) {
+    state_->skipped.emplace_back(e.id, err.what());
+  }
+  state_->models.emplace(key, m);
+  return m.get();
+}
+
+std::vector<std::pair<std::string, std::string>> FurnitureLibrary::skipped() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return state_->skipped;
+}
+
+std::string FurnitureLibrary::hash() const {
+  std::string text;
+  for (const FurnitureCatalog& c : state_->catalogues) text += c.content_hash + "\n";
+  text += "max_triangles " + std::to_string(state_->options.max_triangles) + "\n";
+  char stretch[40];
+  std::snprintf(stretch, sizeof stretch, "max_stretch %.17g\n", state_->options.max_stretch);
+  text += stretch;
+  return hex_digits(fnv1a64(text));
 }
 
 }  // namespace beyond

@@ -9,22 +9,51 @@
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/IOStream.hpp>
+#include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <unordered_map>
 
 namespace beyond {
 
 namespace {
 
+/// What a material looks like without a renderer that samples textures: its diffuse colour and,
+/// when it has one that could be read, its diffuse texture (8-bit BGR).
+struct MaterialLook {
+  Vec3f diffuse = Vec3f::Ones();
+  cv::Mat texture;
+};
+
+Vec3f srgb_to_linear_rgb(double r, double g, double b) {
+  return Vec3f(static_cast<float>(io_detail::srgb_to_linear_unit(r)),
+               static_cast<float>(io_detail::srgb_to_linear_unit(g)),
+               static_cast<float>(io_detail::srgb_to_linear_unit(b)));
+}
+
+/// The texel at uv (assimp's convention: origin bottom-left), nearest, the texture repeated.
+cv::Vec3b texel_bgr(const cv::Mat& bgr, double u, double v) {
+  u -= std::floor(u);
+  v -= std::floor(v);
+  const int x = std::min(bgr.cols - 1, static_cast<int>(u * bgr.cols));
+  const int y = std::min(bgr.rows - 1, static_cast<int>((1.0 - v) * bgr.rows));
+  return bgr.at<cv::Vec3b>(y, x);
+}
+
 struct Walker {
   const aiScene* ai = nullptr;
   Scene* scene = nullptr;
   bool want_normals = false, want_colors = false, want_uvs = false;
+  /// When set (one per material): vertex colours come from the materials, not the meshes.
+  const std::vector<MaterialLook>* looks = nullptr;
   std::vector<std::string> names;
   std::unordered_map<std::string, int32_t> name_index;
   std::vector<int32_t> tri_name;
@@ -79,7 +108,18 @@ struct Walker {
         }
       }
       if (want_colors) {
-        if (m.HasVertexColors(0)) {
+        if (looks) {
+          const MaterialLook& look = (*looks)[m.mMaterialIndex];
+          const bool uv_ok = m.HasTextureCoords(0) && std::isfinite(m.mTextureCoords[0][i].x) &&
+                             std::isfinite(m.mTextureCoords[0][i].y);
+          if (!look.texture.empty() && uv_ok) {
+            const cv::Vec3b t =
+                texel_bgr(look.texture, m.mTextureCoords[0][i].x, m.mTextureCoords[0][i].y);
+            scene->colors.push_back(srgb_to_linear_rgb(t[2] / 255.0, t[1] / 255.0, t[0] / 255.0));
+          } else {
+            scene->colors.push_back(look.diffuse);
+          }
+        } else if (m.HasVertexColors(0)) {
           const aiColor4D& c = m.mColors[0][i];
           scene->colors.emplace_back(c.r, c.g, c.b);
         } else {
@@ -165,13 +205,60 @@ std::vector<cv::Mat> material_textures(const aiScene& ai, const fs::path& path) 
   return out;
 }
 
-/// The texel at uv (assimp's convention: origin bottom-left), nearest, the texture repeated.
+/// texel_bgr as 0xRRGGBB.
 uint32_t texel_rgb(const cv::Mat& bgr, const Vec2f& uv) {
-  const double u = uv.x() - std::floor(uv.x()), v = uv.y() - std::floor(uv.y());
-  const int x = std::min(bgr.cols - 1, static_cast<int>(u * bgr.cols));
-  const int y = std::min(bgr.rows - 1, static_cast<int>((1.0 - v) * bgr.rows));
-  const cv::Vec3b& p = bgr.at<cv::Vec3b>(y, x);
+  const cv::Vec3b p = texel_bgr(bgr, uv.x(), uv.y());
   return (static_cast<uint32_t>(p[2]) << 16) | (static_cast<uint32_t>(p[1]) << 8) | p[0];
+}
+
+/// An image file read through `io` and decoded (8-bit BGR); empty when it is missing, over 64 MiB,
+/// or cannot be decoded.
+cv::Mat read_texture(Assimp::IOSystem& io, const std::string& where) {
+  std::unique_ptr<Assimp::IOStream, std::function<void(Assimp::IOStream*)>> f(
+      io.Open(where.c_str(), "rb"), [&io](Assimp::IOStream* s) { io.Close(s); });
+  if (!f) return {};
+  const size_t n = f->FileSize();
+  if (n == 0 || n > (size_t{64} << 20)) return {};
+  std::vector<uint8_t> bytes(n);
+  if (f->Read(bytes.data(), 1, n) != n) return {};
+  try {
+    const cv::Mat encoded(1, static_cast<int>(n), CV_8UC1, bytes.data());
+    return cv::imdecode(encoded, cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION);
+  } catch (const cv::Exception&) {  // e.g. over OpenCV's pixel-count limit
+    return {};
+  }
+}
+
+/// Each material's diffuse colour and diffuse texture, the texture read through `io` from beside
+/// `file` (a material whose texture is missing or cannot be decoded keeps its colour alone).
+std::vector<MaterialLook> material_looks(const aiScene& ai, Assimp::IOSystem& io,
+                                         const std::string& file) {
+  std::vector<MaterialLook> out(ai.mNumMaterials);
+  const fs::path dir = fs::path(file).parent_path();
+  for (unsigned k = 0; k < ai.mNumMaterials; ++k) {
+    const aiMaterial& mat = *ai.mMaterials[k];
+    aiColor3D kd(1.f, 1.f, 1.f);
+    if (mat.Get(AI_MATKEY_COLOR_DIFFUSE, kd) == AI_SUCCESS) {
+      const Vec3f raw(kd.r, kd.g, kd.b);
+      if (raw.allFinite()) {
+        const Vec3f c = raw.cwiseMax(0.f).cwiseMin(1.f);
+        out[k].diffuse = srgb_to_linear_rgb(c.x(), c.y(), c.z());
+      }
+    }
+    aiString name;
+    if (mat.GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS) continue;
+    std::string rel = name.C_Str();
+    std::replace(rel.begin(), rel.end(), '\\', '/');
+    // Beside the model as named, else by its file name alone there (exports often keep the
+    // author's absolute path).
+    for (const fs::path& where : {dir / rel, dir / fs::path(rel).filename()}) {
+      cv::Mat image = read_texture(io, where.lexically_normal().generic_string());
+      if (image.empty()) continue;
+      out[k].texture = std::move(image);
+      break;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -193,7 +280,7 @@ Scene load_assimp_with(Assimp::Importer& importer, const std::string& file, cons
                        std::vector<std::string>* names, std::vector<int32_t>* triangle_name_index,
                        std::vector<std::string>* element_names,
                        std::vector<int32_t>* triangle_element, std::vector<int32_t>* element_parent,
-                       std::vector<int32_t>* triangle_texture_rgb) {
+                       std::vector<int32_t>* triangle_texture_rgb, bool material_colors = false) {
   // Drop point and line primitives during import; surfaces only.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -208,6 +295,12 @@ Scene load_assimp_with(Assimp::Importer& importer, const std::string& file, cons
   Walker w;
   w.ai = ai;
   w.scene = &scene;
+  std::vector<MaterialLook> looks;
+  if (material_colors) {
+    looks = material_looks(*ai, *importer.GetIOHandler(), file);
+    w.looks = &looks;
+    w.want_colors = true;
+  }
   for (unsigned i = 0; i < ai->mNumMeshes; ++i) {
     const aiMesh& m = *ai->mMeshes[i];
     w.want_normals |= m.HasNormals();
@@ -265,11 +358,11 @@ Scene io_detail::load_assimp(const fs::path& path, std::vector<std::string>* nam
 }
 
 Scene io_detail::load_assimp_io(const std::string& file, std::unique_ptr<Assimp::IOSystem> io,
-                                const std::string& display_name) {
+                                const std::string& display_name, bool material_colors) {
   Assimp::Importer importer;
   importer.SetIOHandler(io.release());  // the importer owns it from here
   return load_assimp_with(importer, file, display_name, nullptr, nullptr, nullptr, nullptr, nullptr,
-                          nullptr);
+                          nullptr, material_colors);
 }
 
 }  // namespace beyond

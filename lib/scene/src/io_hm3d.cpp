@@ -36,8 +36,7 @@ std::string hm3d_base(const fs::path& glb) {
 /// 8-bit sRGB channel -> the linear value a glTF COLOR_0 stores for it, and back (rounded), as
 /// habitat-sim converts a semantic mesh's vertex colours before looking them up.
 float srgb_to_linear(int c8) {
-  const double c = c8 / 255.0;
-  return static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+  return static_cast<float>(io_detail::srgb_to_linear_unit(c8 / 255.0));
 }
 int linear_to_srgb(float linear) {
   const double l = std::clamp(static_cast<double>(linear), 0.0, 1.0);

@@ -3,6 +3,7 @@
 #include <beyond/core/io.hpp>
 #include <beyond/scene/scene.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -34,6 +35,11 @@ std::string encode_sidecar(const Scene& scene, const std::vector<MeshObject>& me
 
 namespace beyond::io_detail {
 
+/// An sRGB value in [0, 1] (a display colour) to linear light, the IEC 61966-2-1 curve.
+inline double srgb_to_linear_unit(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
 /// load_mesh_assimp, and when `triangle_texture_rgb` is given, per triangle the colour (0xRRGGBB,
 /// the texture's own 8-bit values) of its material's base-colour texture at the triangle's uv
 /// centroid (nearest texel; -1 for a triangle without a texture). Throws InputError naming the
@@ -44,9 +50,13 @@ Scene load_assimp(const fs::path& path, std::vector<std::string>* names,
                   std::vector<int32_t>* element_parent, std::vector<int32_t>* triangle_texture_rgb);
 
 /// load_assimp of `file` as the importer opens it through `io` (which it takes over): a model
-/// inside an archive (furniture.cpp). Errors name `display_name`; no textures are read.
+/// inside an archive (furniture.cpp). Errors name `display_name`. With `material_colors`, every
+/// vertex is coloured by its mesh's material: the diffuse texture (read through `io` from beside
+/// `file`, or by its file name alone there) at the vertex's uv, nearest texel, else the diffuse
+/// colour (Kd), else white; both are display (sRGB) values, stored as linear. A texture that is
+/// missing or cannot be decoded, and a vertex whose uv is not finite, get the diffuse colour.
 Scene load_assimp_io(const std::string& file, std::unique_ptr<Assimp::IOSystem> io,
-                     const std::string& display_name);
+                     const std::string& display_name, bool material_colors = false);
 
 /// A mesh read by our own PLY reader (assimp drops custom face properties).
 struct PlyMesh {

@@ -4,9 +4,16 @@
 #include "procgen_internal.hpp"
 
 #include <beyond/core/error.hpp>
+#include <beyond/scene/furniture.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace beyond {
 
@@ -49,9 +56,80 @@ void check_settings(const HouseSettings& s) {
   if (s.max_attempts < 1) fail("max_attempts must be at least 1");
 }
 
-}  // namespace
+/// The largest |ln(want / have)| over the three axes: how far a model must be stretched.
+double model_stretch(const Vec3f& want, const FurnitureEntry& e) {
+  const double have[3] = {e.width, e.height, e.depth};
+  double worst = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double w = std::max(1e-3, static_cast<double>(want[a]));
+    worst = std::max(worst, std::fabs(std::log(w / std::max(1e-3, have[a]))));
+  }
+  return worst;
+}
 
-Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& s) {
+/// The model for an item, drawn from those within 0.2 of the best stretch; a model the library
+/// leaves out is struck off and the draw repeated. Nothing when the class has no usable model
+/// or the best one would be stretched more than the library's max_stretch.
+const Scene* choose_model(const FurnitureLibrary& lib, const procgen::Item& it, Rng& rng,
+                          FurnitureLibrary::Ref& chosen) {
+  std::vector<std::pair<double, FurnitureLibrary::Ref>> left;
+  for (const auto& r : lib.models_of(it.category))
+    left.emplace_back(model_stretch(it.size, lib.entry(r)), r);
+  while (!left.empty()) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& c : left) best = std::min(best, c.first);
+    if (best > lib.options().max_stretch) return nullptr;
+    std::vector<size_t> pool;
+    for (size_t i = 0; i < left.size(); ++i)
+      if (left[i].first <= best + 0.2) pool.push_back(i);
+    const size_t pick = pool[rng.below(pool.size())];
+    if (const Scene* m = lib.model(left[pick].second)) {
+      chosen = left[pick].second;
+      return m;
+    }
+    left.erase(left.begin() + static_cast<std::ptrdiff_t>(pick));
+  }
+  return nullptr;
+}
+
+/// Appends `model` (its own frame: centred on x and z, base at y = 0, size `have`) scaled per axis
+/// to the item's size, turned and moved to its pose, as object `object_id`.
+void emit_model(const Scene& model, const Vec3f& have, const procgen::Item& it, int object_id,
+                Scene& scene) {
+  Vec3f k = Vec3f::Ones();
+  for (int a = 0; a < 3; ++a) k[a] = have[a] > 1e-6f ? it.size[a] / have[a] : 1.f;
+  const auto base = static_cast<int>(scene.positions.size());
+  const bool normals = scene.normals.size() == scene.positions.size();
+  const bool colors = scene.colors.size() == scene.positions.size();
+  const bool uvs = !scene.uvs.empty() && scene.uvs.size() == scene.positions.size();
+  for (size_t v = 0; v < model.positions.size(); ++v) {
+    const Vec3f p = model.positions[v].cwiseProduct(k);
+    float wx = 0.f, wz = 0.f;
+    procgen::quarter_turn(it.turns, p.x(), p.z(), wx, wz);
+    scene.positions.emplace_back(it.origin.x() + wx, it.origin.y() + p.y(), it.origin.z() + wz);
+    if (normals) {
+      Vec3f n = v < model.normals.size() ? Vec3f(model.normals[v].cwiseQuotient(k))
+                                         : Vec3f(Vec3f::Zero());
+      float nx = 0.f, nz = 0.f;
+      procgen::quarter_turn(it.turns, n.x(), n.z(), nx, nz);
+      n = Vec3f(nx, n.y(), nz);
+      const float len = n.norm();
+      scene.normals.push_back(len > 0.f && std::isfinite(len) ? Vec3f(n / len)
+                                                              : Vec3f(Vec3f::UnitY()));
+    }
+    if (colors)
+      scene.colors.push_back(v < model.colors.size() ? model.colors[v] : Vec3f::Constant(0.7f));
+    if (uvs) scene.uvs.push_back(v < model.uvs.size() ? model.uvs[v] : Vec2f::Zero());
+  }
+  for (const Vec3i& t : model.triangles) {
+    scene.triangles.emplace_back(base + t[0], base + t[1], base + t[2]);
+    scene.triangle_object.push_back(object_id);
+  }
+}
+
+Scene generate_house_with(const std::string& id, uint64_t seed, const HouseSettings& s,
+                          const FurnitureLibrary* furniture,
+                          std::vector<FurnitureCredit>* credits) {
   using namespace procgen;
   check_settings(s);
   Rng rng(seed);
@@ -104,7 +182,25 @@ Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& 
       o.name = it.category + "_" + std::to_string(per_category[it.category]++);
       o.room_id = it.room + 1;
       o.box = it.box;
-      for (const auto& p : it.parts) out.box(p.box, p.color, o.id);
+      const Scene* model = nullptr;
+      FurnitureLibrary::Ref ref;
+      if (furniture && is_goal_category(it.category)) {
+        // A draw of its own, so that the plan and every other object are as without furniture.
+        Rng pick(derive_seed(derive_seed(seed, "furniture"), static_cast<uint64_t>(o.id)));
+        model = choose_model(*furniture, it, pick, ref);
+      }
+      if (model) {
+        const FurnitureEntry& e = furniture->entry(ref);
+        emit_model(*model,
+                   Vec3f(static_cast<float>(e.width), static_cast<float>(e.height),
+                         static_cast<float>(e.depth)),
+                   it, o.id, scene);
+        if (credits)
+          credits->push_back({o.id, o.name, e.id, e.name, e.creator,
+                              furniture->catalogue(ref).license, furniture->catalogue(ref).id});
+      } else {
+        for (const auto& p : it.parts) out.box(p.box, p.color, o.id);
+      }
       scene.objects.push_back(o);
     }
     scene.recompute_object_boxes();
@@ -112,6 +208,18 @@ Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& 
   }
   throw Error("generate_house(" + id + "): no house satisfies the settings after " +
               std::to_string(s.max_attempts) + " attempts");
+}
+
+}  // namespace
+
+Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& s) {
+  return generate_house_with(id, seed, s, nullptr, nullptr);
+}
+
+Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& s,
+                     const FurnitureLibrary& furniture, std::vector<FurnitureCredit>* credits) {
+  if (credits) credits->clear();
+  return generate_house_with(id, seed, s, &furniture, credits);
 }
 
 }  // namespace beyond

@@ -27,32 +27,10 @@ bool is_goal_category(const std::string& c) {
 
 namespace {
 
-/// Quarter turns: k = 0 keeps the model's front at +z, 1 turns it to +x, 2 to -z, 3 to -x.
-void rotate(int k, float lx, float lz, float& wx, float& wz) {
-  switch (k & 3) {
-    case 0:
-      wx = lx;
-      wz = lz;
-      break;
-    case 1:
-      wx = lz;
-      wz = -lx;
-      break;
-    case 2:
-      wx = -lx;
-      wz = -lz;
-      break;
-    default:
-      wx = -lz;
-      wz = lx;
-      break;
-  }
-}
-
 Rect2 local_rect(int k, float cx, float cz, float x0, float z0, float x1, float z1) {
   float ax, az, bx, bz;
-  rotate(k, x0, z0, ax, az);
-  rotate(k, x1, z1, bx, bz);
+  quarter_turn(k, x0, z0, ax, az);
+  quarter_turn(k, x1, z1, bx, bz);
   return {cx + std::min(ax, bx), cz + std::min(az, bz), cx + std::max(ax, bx),
           cz + std::max(az, bz)};
 }
@@ -158,6 +136,9 @@ class RoomFurnisher {
     it.room = room_;
     it.mounted = mounted;
     it.group = group;
+    it.turns = p.k & 3;
+    it.origin = Vec3f(p.cx, p.y0, p.cz);
+    it.size = Vec3f(sh.w, sh.h, sh.d);
     for (const Part& part : sh.parts) {
       const Rect2 r = local_rect(p.k, p.cx, p.cz, part.box.lo.x(), part.box.lo.z(), part.box.hi.x(),
                                  part.box.hi.z());
@@ -259,7 +240,7 @@ class RoomFurnisher {
   bool near(const Pose& anchor, const Shape& sh, const std::string& cat, float ox, float oz,
             int rel, float y0, bool mounted, float keepout, int group, Pose* out = nullptr) {
     float wx, wz;
-    rotate(anchor.k, ox, oz, wx, wz);
+    quarter_turn(anchor.k, ox, oz, wx, wz);
     Pose p;
     p.cx = anchor.cx + wx;
     p.cz = anchor.cz + wz;

@@ -95,6 +95,28 @@ void build_structure(const Plan& plan, const HouseSettings& s, Rng& rng, Scene& 
 
 // ---- furniture -------------------------------------------------------------------------------
 
+/// Quarter turns: k = 0 keeps the model's front at +z, 1 turns it to +x, 2 to -z, 3 to -x.
+inline void quarter_turn(int k, float lx, float lz, float& wx, float& wz) {
+  switch (k & 3) {
+    case 0:
+      wx = lx;
+      wz = lz;
+      break;
+    case 1:
+      wx = lz;
+      wz = -lx;
+      break;
+    case 2:
+      wx = -lx;
+      wz = -lz;
+      break;
+    default:
+      wx = -lz;
+      wz = lx;
+      break;
+  }
+}
+
 struct Part {
   Aabb box;
   Vec3f color = Vec3f::Zero();
@@ -173,6 +195,12 @@ struct Item {
   bool mounted = false;  ///< hangs on a wall or stands on another object
   int group = -1;        ///< items of one group may enter each other's keep-outs
   int room = -1;         ///< plan room index
+  /// Its pose and size: the shape's own frame (front at +z, base at y = 0, centred on x and z)
+  /// turned by `turns` quarter turns (quarter_turn) and moved to `origin`; `size` is the
+  /// shape's w, h, d in that frame. A real model takes its place through these (procgen.cpp).
+  int turns = 0;
+  Vec3f origin = Vec3f::Zero();
+  Vec3f size = Vec3f::Zero();
 };
 
 /// Furniture for every room of the plan; items come out room by room in placement order.

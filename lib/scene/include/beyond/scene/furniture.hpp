@@ -27,6 +27,8 @@
 #include <beyond/scene/scene.hpp>
 
 #include <array>
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -78,10 +80,62 @@ struct FurnitureCatalog {
 
   /// The model of `entry` as a Scene (id = the entry's id; every triangle structure, object id 0):
   /// its meshes read from the archive, rotated by model_rotation, scaled per axis to width x
-  /// height x depth, centred on x and z, its base at y = 0 (placement adds elevation).
+  /// height x depth, centred on x and z, its base at y = 0 (placement adds elevation). Every
+  /// vertex has a colour from its material: the diffuse texture at the vertex's uv (nearest
+  /// texel) where the texture reads, else the material's diffuse colour.
   /// @throws InputError (file = "<archive>:<model>") when assimp cannot read it or it has no
   ///         triangles.
   Scene load_model(const FurnitureEntry& entry) const;
+};
+
+/// The goal-class models of some catalogues, for the generated houses (generate_house): each
+/// model read from its archive once, when first asked for, and kept. Models with more triangles
+/// than `max_triangles`, and models assimp cannot read, are left out (skipped() says which and
+/// why), so a house's geometry stays light enough to render and build a navmesh from quickly.
+/// Thread-safe: model() reads a model under a lock, so first loads from several threads run one
+/// at a time.
+class FurnitureLibrary {
+ public:
+  struct Options {
+    size_t max_triangles = 25000;  ///< models above this are not used
+    /// An object keeps its boxes when even its class's best-fitting model would be stretched
+    /// more than this: the largest |ln(object size / model size)| over the three axes.
+    double max_stretch = 0.85;
+  };
+  /// A model: catalogue index and entry index in it.
+  struct Ref {
+    int catalogue = 0;
+    int entry = 0;
+  };
+
+  FurnitureLibrary(std::vector<FurnitureCatalog> catalogues, Options options);
+  FurnitureLibrary(FurnitureLibrary&&) noexcept;
+  FurnitureLibrary& operator=(FurnitureLibrary&&) noexcept;
+  ~FurnitureLibrary();
+
+  /// Reads the catalogues of each folder or file (list_furniture_catalogues), in that order.
+  /// @throws InputError as FurnitureCatalog::read and list_furniture_catalogues do.
+  static FurnitureLibrary open(const std::vector<fs::path>& dirs_or_files, Options options);
+
+  const std::vector<FurnitureCatalog>& catalogues() const;
+  const Options& options() const;
+  /// The models whose entry's goal is `goal_class`, in catalogue then entry order (empty for a
+  /// class no catalogue has).
+  const std::vector<Ref>& models_of(const std::string& goal_class) const;
+  const FurnitureEntry& entry(Ref r) const;
+  const FurnitureCatalog& catalogue(Ref r) const;
+  /// The model (FurnitureCatalog::load_model), read on first use; nullptr for one left out.
+  const Scene* model(Ref r) const;
+  /// The models left out so far: (entry id, reason), in the order they were met.
+  std::vector<std::pair<std::string, std::string>> skipped() const;
+  /// FNV-1a 64 (16 hex digits) of the catalogues' content hashes, in order, and the options:
+  /// what a house built from this library depends on beyond its seed (and the build: the
+  /// name-pattern table, assimp's and OpenCV's readers).
+  std::string hash() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 /// The catalogues of a folder (`*.sh3f`, sorted by name), or the file itself when given one.

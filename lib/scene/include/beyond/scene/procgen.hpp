@@ -6,8 +6,11 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace beyond {
+
+class FurnitureLibrary;
 
 struct HouseSettings {
   int min_rooms = 17;             ///< rooms per house, lower bound
@@ -39,5 +42,26 @@ struct HouseSettings {
 /// the wall centre lines (counter-clockwise seen from +Y); objects have ids 1..m in creation order.
 /// Throws UsageError for inconsistent settings and Error when no draw satisfies them.
 Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& settings = {});
+
+/// Which real model an object of a generated house is, for the dataset's credits.
+struct FurnitureCredit {
+  int object_id = 0;
+  std::string object;     ///< its instance name, e.g. "chair_3"
+  std::string model;      ///< the catalogue entry's id, e.g. "Blend Swap CC-0#armchair"
+  std::string name;       ///< the entry's name
+  std::string creator;    ///< the entry's creator (may be empty)
+  std::string license;    ///< its catalogue's licence
+  std::string catalogue;  ///< its catalogue's id
+};
+
+/// generate_house with real furniture: the same plan, objects, boxes and draws as without
+/// `furniture`, but each object of a goal class the library has models for is drawn as one of
+/// them in place of its boxes: a model whose size is near the object's (its stretch, the largest
+/// |ln(object size / model size)| over the three axes, at most 0.2 above the class's best fit),
+/// picked by a draw of its own (from the seed and the object id), scaled per axis to the
+/// object's size and turned to face the same way. Objects of other categories keep their
+/// boxes. `credits` (when given) receives one line per model placed, in object order.
+Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& settings,
+                     const FurnitureLibrary& furniture, std::vector<FurnitureCredit>* credits);
 
 }  // namespace beyond
