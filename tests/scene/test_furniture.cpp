@@ -369,14 +369,15 @@ std::string wedge_obj(bool extra) {
   return o;
 }
 
-// Chairs, couches (8 triangles each) and beds (12) as wedges.
+// Chairs, couches, lamps (8 triangles each) and beds (12) as wedges.
 fs::path write_wedge_catalogue(const fs::path& dir) {
   const std::string props =
       "id=Wedges\nname=Wedges\nlicense=Public domain\n"
       "id#1=W#chair\nname#1=Chair\ncreator#1=Someone\nmodel#1=w/wedge.obj\n"
       "width#1=45\ndepth#1=45\nheight#1=90\n"
       "id#2=W#couch\nname#2=Sofa\nmodel#2=w/wedge.obj\nwidth#2=200\ndepth#2=90\nheight#2=85\n"
-      "id#3=W#bed\nname#3=Bed\nmodel#3=w/heavy.obj\nwidth#3=160\ndepth#3=210\nheight#3=90\n";
+      "id#3=W#bed\nname#3=Bed\nmodel#3=w/heavy.obj\nwidth#3=160\ndepth#3=210\nheight#3=90\n"
+      "id#4=W#lamp\nname#4=Lamp\nmodel#4=w/wedge.obj\nwidth#4=30\ndepth#4=30\nheight#4=60\n";
   const fs::path f = dir / "wedges.sh3f";
   write_catalogue_zip(f, {{"PluginFurnitureCatalog.properties", props},
                           {"w/wedge.obj", wedge_obj(false)},
@@ -443,19 +444,23 @@ TEST(FurnishedHouse, GoalObjectsBecomeRealModelsInTheSamePlaceFacingTheSameWay) 
       EXPECT_NEAR(b.box.lo[k], a.box.lo[k], 2e-3f) << a.name;
       EXPECT_NEAR(b.box.hi[k], a.box.hi[k], 2e-3f) << a.name;
     }
-    const bool modelled = a.category == "chair" || a.category == "couch";
+    // Every chair and couch is a wedge; a lamp is one where the lamp wedge fits it (a floor
+    // lamp is more than 0.85 in |ln stretch| from it), a distractor with a model of its kind.
+    const bool credited = next_credit < credits.size() && credits[next_credit].object_id == b.id;
+    if (a.category == "chair" || a.category == "couch") {
+      EXPECT_TRUE(credited) << a.name;
+    }
     const size_t n = real_tris.at(b.id).size();
-    if (!modelled) {
+    if (!credited) {
       EXPECT_EQ(n, plain_tris.at(a.id).size()) << a.name << " keeps its boxes";
       continue;
     }
     EXPECT_EQ(n, 8u) << a.name << " is the wedge";
     ++placed[a.category];
-    ASSERT_LT(next_credit, credits.size());
     const FurnitureCredit& c = credits[next_credit++];
-    EXPECT_EQ(c.object_id, b.id);
     EXPECT_EQ(c.object, b.name);
-    EXPECT_EQ(c.model, a.category == "chair" ? "W#chair" : "W#couch");
+    ASSERT_TRUE(a.category == "chair" || a.category == "couch" || a.category == "lamp") << a.name;
+    EXPECT_EQ(c.model, "W#" + a.category);
     EXPECT_EQ(c.license, "Public domain");
     EXPECT_EQ(c.catalogue, "Wedges");
     if (a.category == "chair") {
@@ -470,12 +475,15 @@ TEST(FurnishedHouse, GoalObjectsBecomeRealModelsInTheSamePlaceFacingTheSameWay) 
   }
   EXPECT_EQ(next_credit, credits.size());
   EXPECT_GT(placed["chair"], 0);
+  EXPECT_GT(placed["couch"], 0);
+  EXPECT_GT(placed["lamp"], 0);
   // Every normal of the house is a unit vector, and a model's (made from its faces: the wedge's
   // OBJ has none) points out of it after the per-axis scale and the turn.
   ASSERT_EQ(real.normals.size(), real.positions.size());
   for (const Vec3f& n : real.normals) ASSERT_NEAR(n.norm(), 1.f, 1e-4f);
   for (const SceneObject& o : real.objects) {
-    if (o.category != "chair" && o.category != "couch") continue;
+    if (o.category != "chair" && o.category != "couch" && o.category != "lamp") continue;
+    if (real_tris.at(o.id).size() != 8u) continue;  // a lamp that kept its boxes
     // The mean of the wedge's corners is inside it, and the wedge is convex: each face, and each
     // vertex normal (a positive sum of its faces' normals), points away from it.
     std::set<int> corners;
@@ -535,8 +543,10 @@ TEST(FurnishedHouse, DebiansModelsFurnishEveryGoalClass) {
   const Scene real = generate_house("h", 3, {}, lib, &credits);
   const auto plain_tris = triangles_by_object(plain), real_tris = triangles_by_object(real);
   std::set<int> credited;
+  std::map<std::string, int> credited_category;
   for (const FurnitureCredit& c : credits) {
     credited.insert(c.object_id);
+    ++credited_category[real.object(c.object_id)->category];
     EXPECT_FALSE(c.license.empty()) << c.model;
     EXPECT_LE(real_tris.at(c.object_id).size(), lib.options().max_triangles) << c.model;
   }
@@ -556,7 +566,11 @@ TEST(FurnishedHouse, DebiansModelsFurnishEveryGoalClass) {
         was.normalized().dot(tall_side(real, real_tris.at(o.id), o.box).normalized()) > 0.f;
   }
   EXPECT_GT(goal_objects, 10);
-  EXPECT_EQ(static_cast<int>(credits.size()), goal_objects);
+  // Distractors with models of their kind are real too; pictures and mirrors never are.
+  EXPECT_GT(static_cast<int>(credits.size()), goal_objects);
+  EXPECT_GT(credited_category["lamp"] + credited_category["sink"] + credited_category["cabinet"],
+            0);
+  EXPECT_EQ(credited_category["picture"] + credited_category["mirror"], 0);
   // Most of these OBJs have no normals of their own: the house has a unit normal everywhere.
   ASSERT_EQ(real.normals.size(), real.positions.size());
   for (const Vec3f& n : real.normals) ASSERT_NEAR(n.norm(), 1.f, 1e-4f);

@@ -513,7 +513,7 @@ fs::path default_furniture_dir() {
 struct FurnitureLibrary::State {
   std::vector<FurnitureCatalog> catalogues;
   Options options;
-  std::map<std::string, std::vector<Ref>> by_goal;
+  std::map<std::string, std::vector<Ref>> by_goal, by_category;
   mutable std::mutex mutex;
   /// Loaded models by (catalogue, entry); a null pointer for one left out.
   mutable std::map<std::pair<int, int>, std::shared_ptr<const Scene>> models;
@@ -526,9 +526,12 @@ FurnitureLibrary::FurnitureLibrary(std::vector<FurnitureCatalog> catalogues, Opt
   state_->options = options;
   for (size_t c = 0; c < state_->catalogues.size(); ++c) {
     const auto& entries = state_->catalogues[c].entries;
-    for (size_t e = 0; e < entries.size(); ++e)
-      if (!entries[e].goal.empty())
-        state_->by_goal[entries[e].goal].push_back({static_cast<int>(c), static_cast<int>(e)});
+    for (size_t e = 0; e < entries.size(); ++e) {
+      const Ref r{static_cast<int>(c), static_cast<int>(e)};
+      if (!entries[e].goal.empty()) state_->by_goal[entries[e].goal].push_back(r);
+      if (entries[e].kind == NameKind::Object && !entries[e].category.empty())
+        state_->by_category[entries[e].category].push_back(r);
+    }
   }
 }
 
@@ -558,6 +561,13 @@ const std::vector<FurnitureLibrary::Ref>& FurnitureLibrary::models_of(
   static const std::vector<Ref> kNone;
   const auto it = state_->by_goal.find(goal_class);
   return it == state_->by_goal.end() ? kNone : it->second;
+}
+
+const std::vector<FurnitureLibrary::Ref>& FurnitureLibrary::models_in_category(
+    const std::string& category) const {
+  static const std::vector<Ref> kNone;
+  const auto it = state_->by_category.find(category);
+  return it == state_->by_category.end() ? kNone : it->second;
 }
 
 const FurnitureCatalog& FurnitureLibrary::catalogue(Ref r) const {

@@ -70,10 +70,29 @@ double model_stretch(const Vec3f& want, const FurnitureEntry& e) {
 /// The model for an item, drawn from those within 0.2 of the best stretch; a model the library
 /// leaves out is struck off and the draw repeated. Nothing when the class has no usable model
 /// or the best one would be stretched more than the library's max_stretch.
+/// The catalogue category whose models a distractor of ours takes ("" for none: pictures,
+/// mirrors, appliances and the like keep their boxes).
+std::string distractor_model_category(const std::string& category) {
+  static const std::map<std::string, std::string> kModels = {
+      {"bathtub", "bathtub"}, {"cabinet", "cabinet"}, {"coffee table", "coffee table"},
+      {"desk", "desk"},       {"lamp", "lamp"},       {"nightstand", "nightstand"},
+      {"shelf", "shelving"},  {"shower", "shower"},   {"sink", "sink"},
+      {"stool", "stool"},     {"wardrobe", "cabinet"}};
+  const auto it = kModels.find(category);
+  return it == kModels.end() ? std::string() : it->second;
+}
+
+/// The models an item may become: its goal class's, or its distractor category's.
+const std::vector<FurnitureLibrary::Ref>& model_candidates(const FurnitureLibrary& lib,
+                                                           const std::string& category) {
+  if (procgen::is_goal_category(category)) return lib.models_of(category);
+  return lib.models_in_category(distractor_model_category(category));
+}
+
 const Scene* choose_model(const FurnitureLibrary& lib, const procgen::Item& it, Rng& rng,
                           FurnitureLibrary::Ref& chosen) {
   std::vector<std::pair<double, FurnitureLibrary::Ref>> left;
-  for (const auto& r : lib.models_of(it.category))
+  for (const auto& r : model_candidates(lib, it.category))
     left.emplace_back(model_stretch(it.size, lib.entry(r)), r);
   while (!left.empty()) {
     double best = std::numeric_limits<double>::infinity();
@@ -184,7 +203,7 @@ Scene generate_house_with(const std::string& id, uint64_t seed, const HouseSetti
       o.box = it.box;
       const Scene* model = nullptr;
       FurnitureLibrary::Ref ref;
-      if (furniture && is_goal_category(it.category)) {
+      if (furniture) {
         // A draw of its own, so that the plan and every other object are as without furniture.
         Rng pick(derive_seed(derive_seed(seed, "furniture"), static_cast<uint64_t>(o.id)));
         model = choose_model(*furniture, it, pick, ref);

@@ -88,7 +88,8 @@ struct FurnitureCatalog {
   Scene load_model(const FurnitureEntry& entry) const;
 };
 
-/// The goal-class models of some catalogues, for the generated houses (generate_house): each
+/// The models of some catalogues, by goal class and by category, for the generated houses
+/// (generate_house): each
 /// model read from its archive once, when first asked for, and kept. Models with more triangles
 /// than `max_triangles`, and models assimp cannot read, are left out (skipped() says which and
 /// why), so a house's geometry stays light enough to render and build a navmesh from quickly.
@@ -122,6 +123,9 @@ class FurnitureLibrary {
   /// The models whose entry's goal is `goal_class`, in catalogue then entry order (empty for a
   /// class no catalogue has).
   const std::vector<Ref>& models_of(const std::string& goal_class) const;
+  /// The models whose entry is an object of `category` (the name-pattern table's category, e.g.
+  /// "lamp", "sink", "shelving"), in catalogue then entry order.
+  const std::vector<Ref>& models_in_category(const std::string& category) const;
   const FurnitureEntry& entry(Ref r) const;
   const FurnitureCatalog& catalogue(Ref r) const;
   /// The model (FurnitureCatalog::load_model), read on first use; nullptr for one left out.

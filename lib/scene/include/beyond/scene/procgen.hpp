@@ -55,12 +55,14 @@ struct FurnitureCredit {
 };
 
 /// generate_house with real furniture: the same plan, objects, boxes and draws as without
-/// `furniture`, but each object of a goal class the library has models for is drawn as one of
-/// them in place of its boxes: a model whose size is near the object's (its stretch, the largest
-/// |ln(object size / model size)| over the three axes, at most 0.2 above the class's best fit),
-/// picked by a draw of its own (from the seed and the object id), scaled per axis to the
-/// object's size and turned to face the same way. Objects of other categories keep their
-/// boxes. `credits` (when given) receives one line per model placed, in object order.
+/// `furniture`, but each object of a goal class, or of a distractor category with models of its
+/// kind (bathtub, cabinet, coffee table, desk, lamp, nightstand, shelf, shower, sink, stool,
+/// wardrobe), is drawn as one of the library's models in place of its boxes: a model whose size is
+/// near the object's (its stretch, the largest |ln(object size / model size)| over the three axes,
+/// at most 0.2 above the class's best fit), picked by a draw of its own (from the seed and the
+/// object id), scaled per axis to the object's size and turned to face the same way. Objects of
+/// other categories keep their boxes. `credits` (when given) receives one line per model placed, in
+/// object order.
 Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& settings,
                      const FurnitureLibrary& furniture, std::vector<FurnitureCredit>* credits);
 
