@@ -2,8 +2,9 @@
 //                   [--furniture PATH]... [--furniture-max-triangles T]: writes N procedural
 // houses <prefix>_<ii> (each a .glb plus its semantic sidecar, house i seeded with
 // derive_seed(S, i)) and DIR/manifest.json; the last K houses form the "train" split. With
-// --furniture, goal-class objects are real Sweet Home 3D models from those catalogues, and the
-// manifest credits each model and records the catalogues' content hashes.
+// --furniture, goal-class objects (and distractors of kinds the catalogues have) are real Sweet
+// Home 3D models from those catalogues, and the manifest credits each model and records the
+// catalogues' content hashes.
 #include "command.hpp"
 
 #include <beyond/core/error.hpp>
@@ -172,7 +173,8 @@ BEYOND_COMMAND(gen_scenes, "gen-scenes",
                  sub.add_option("--prefix", o->prefix, "Scene id prefix")->capture_default_str();
                  sub.add_option("--furniture", o->furniture,
                                 "Sweet Home 3D catalogue (.sh3f) or folder of them; repeatable. "
-                                "Goal-class objects become real models from them (Debian's "
+                                "Goal-class objects and distractors of kinds they have become real "
+                                "models from them (Debian's "
                                 "sweethome3d-furniture: /usr/share/sweethome3d/furniture); "
                                 "default: none, every object is boxes");
                  sub.add_option("--furniture-max-triangles", o->furniture_max_triangles,
