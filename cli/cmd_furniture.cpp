@@ -37,17 +37,13 @@ std::string two_decimals(double v) {
 }
 
 int run(const Options& o) {
-  std::vector<fs::path> files;
-  if (o.catalogues.empty()) {
-    const fs::path dir = default_furniture_dir();
-    if (dir.empty())
+  std::vector<fs::path> paths(o.catalogues.begin(), o.catalogues.end());
+  if (paths.empty()) {
+    paths.push_back(default_furniture_dir());
+    if (paths.back().empty())
       throw UsageError(
           "no furniture catalogue: install Debian's sweethome3d-furniture (make deps) or give "
           "--catalogue FILE_OR_FOLDER");
-    files = list_furniture_catalogues(dir);
-  } else {
-    for (const std::string& c : o.catalogues)
-      for (const fs::path& f : list_furniture_catalogues(c)) files.push_back(f);
   }
   const CategoryTable goals = CategoryTable::thesis_default();
   if (!o.goal.empty() && goals.find(o.goal) == nullptr)
@@ -56,8 +52,8 @@ int run(const Options& o) {
                      "dining table, toilet, tv, refrigerator)");
   const std::string goal = o.goal.empty() ? "" : goals.find(o.goal)->name;
 
-  std::vector<FurnitureCatalog> cats;
-  for (const fs::path& f : files) cats.push_back(FurnitureCatalog::read(f));
+  const FurnitureLibrary library = FurnitureLibrary::open(paths, {});
+  const std::vector<FurnitureCatalog>& cats = library.catalogues();
   auto listed = [&](const FurnitureEntry& e) {
     return goal.empty() ? !o.load || !e.goal.empty() : e.goal == goal;
   };

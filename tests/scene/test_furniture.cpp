@@ -7,8 +7,10 @@
 #include <beyond/scene/procgen.hpp>
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 #include <zip.h>
+#include "../common/cli.hpp"
 
 #include <cmath>
 #include <list>
@@ -23,11 +25,7 @@ using namespace beyond;
 namespace {
 
 fs::path furniture_temp_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() /
-               ("beyond_test_furniture_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return test::cli_work("beyond_test_furniture_" + name);
 }
 
 // A zip archive of (name, bytes) files, written with libzip.

@@ -188,18 +188,6 @@ void OccupancyMap::update(const PointCloud& cloud) {
   const int stride = config_.pixel_stride;
   const int w = cloud.width, hgt = cloud.height;
   const bool all = stride == 1 || w * hgt != static_cast<int>(cloud.points.size());
-  auto for_points = [&](auto&& fn) {
-    if (all) {
-      for (const MapPoint& p : cloud.points)
-        if (!fn(p)) return;
-      return;
-    }
-    for (int r = 0; r < hgt; r += stride)
-      for (int c = 0; c < w; c += stride)
-        if (!fn(cloud.points[static_cast<size_t>(r) * static_cast<size_t>(w) +
-                             static_cast<size_t>(c)]))
-          return;
-  };
 
   // Bins over the horizontal angle a (right of the heading, radians), uniform in tan(a) when the
   // view stays within +-84 degrees (then bins match the used image columns at tilt 0), else
@@ -226,8 +214,9 @@ void OccupancyMap::update(const PointCloud& cloud) {
     };
     for (int r = 0; r < hgt && use_tan; r += stride) scan(pt(r, 0)) && scan(pt(r, last_c));
     for (int c = 0; c < w && use_tan; c += stride) scan(pt(0, c)) && scan(pt(last_r, c));
-  } else {
-    for_points(scan);
+  } else {  // not an image (then every point is used): all of them, in order
+    for (const MapPoint& p : cloud.points)
+      if (!scan(p)) break;
   }
   // Enough bins that neighbouring rays are at most ~0.75 cells apart at max_range, and at least
   // one per used image column; bins no used column falls in take their neighbours' distance.
@@ -339,7 +328,6 @@ void OccupancyMap::update(const PointCloud& cloud) {
       }
       const float dx = dfx * fx + dlat * rx, dz = dfx * fz + dlat * rz;
       const int n = static_cast<int>(d / step);
-      size_t last = std::numeric_limits<size_t>::max();
       for (int i = 0; i <= n; ++i) {
         const float s = std::min(d, static_cast<float>(i) * step);
         const float x = camx + s * dx, z = camz + s * dz;
@@ -348,9 +336,7 @@ void OccupancyMap::update(const PointCloud& cloud) {
         if (row < 0 || col < 0 || row >= size || col >= size) break;
         const size_t idx =
             static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col);
-        if (idx == last) continue;
-        last = idx;
-        if (grid[idx] != kUnknown) continue;
+        if (grid[idx] != kUnknown) continue;  // also a cell this ray has just set
         grid[idx] = kFree;
         rmin = std::min(rmin, row);
         rmax = std::max(rmax, row);

@@ -11,6 +11,15 @@ namespace {
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr int kDr[8] = {-1, 1, 0, 0, -1, -1, 1, 1};
 constexpr int kDc[8] = {0, 0, -1, 1, -1, 1, -1, 1};
+
+// The inflation disc of radius r (cells): rows -disc_rows(r)..disc_rows(r), row dy covering
+// columns -disc_span(r, dy)..disc_span(r, dy).
+int disc_rows(double r) {
+  return static_cast<int>(std::floor(r + 1e-9));
+}
+int disc_span(double r, int dy) {
+  return static_cast<int>(std::floor(std::sqrt(std::max(0.0, r * r - dy * dy)) + 1e-9));
+}
 }  // namespace
 
 void inflate(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8_t>& out) {
@@ -27,12 +36,10 @@ void Inflater::run(const Grid<uint8_t>& blocked, double radius_cells, Grid<uint8
     std::copy(blocked.data.begin(), blocked.data.end(), out.data.begin());
     return;
   }
-  const int rad = static_cast<int>(std::floor(radius_cells + 1e-9));
+  const int rad = disc_rows(radius_cells);
   // The disc as row spans: row offset dy covers columns [-span[|dy|], span[|dy|]].
   span_.assign(static_cast<size_t>(rad) + 1, 0);
-  for (int dy = 0; dy <= rad; ++dy)
-    span_[static_cast<size_t>(dy)] = static_cast<int>(
-        std::floor(std::sqrt(std::max(0.0, radius_cells * radius_cells - dy * dy)) + 1e-9));
+  for (int dy = 0; dy <= rad; ++dy) span_[static_cast<size_t>(dy)] = disc_span(radius_cells, dy);
   // Each distinct span w gets one horizontal dilation of the whole grid (row r, column c: some
   // blocked cell in columns [c - w, c + w] of row r), from per-row prefix counts; the disc is then
   // the OR over dy of row r + dy of the dilation of span[|dy|]. Spans fall with |dy|, so the
@@ -109,10 +116,7 @@ void IncrementalInflater::run(const Grid<uint8_t>& blocked, double radius_cells,
   if (r1 >= 0) {
     // The disc's reach, as Inflater::run draws it: its widest row and its height.
     const int rad =
-        radius_cells > 0.0
-            ? std::max(static_cast<int>(std::floor(radius_cells + 1e-9)),
-                       static_cast<int>(std::floor(std::sqrt(radius_cells * radius_cells) + 1e-9)))
-            : 0;
+        radius_cells > 0.0 ? std::max(disc_rows(radius_cells), disc_span(radius_cells, 0)) : 0;
     // V: the cells whose disc meets the changed box; S: every cell some cell of V reads.
     const int vr0 = std::max(0, r0 - rad), vr1 = std::min(rows - 1, r1 + rad);
     const int vc0 = std::max(0, c0 - rad), vc1 = std::min(cols - 1, c1 + rad);

@@ -171,32 +171,38 @@ struct Walker {
   }
 };
 
+constexpr int kImageFlags = cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION;
+
+/// The name of a material's base-colour (else diffuse) texture; false when it has none.
+bool material_texture_name(const aiMaterial& mat, aiString& name) {
+  return mat.GetTexture(aiTextureType_BASE_COLOR, 0, &name) == AI_SUCCESS ||
+         mat.GetTexture(aiTextureType_DIFFUSE, 0, &name) == AI_SUCCESS;
+}
+
+/// An embedded texture (a glb's image) as 8-bit BGR; empty when it cannot be decoded.
+cv::Mat decode_embedded(const aiTexture& t) {
+  if (t.mHeight == 0) {  // compressed (PNG, JPEG): mWidth is its size in bytes
+    const cv::Mat bytes(1, static_cast<int>(t.mWidth), CV_8UC1, t.pcData);
+    return cv::imdecode(bytes, kImageFlags);
+  }
+  // Raw BGRA texels.
+  const cv::Mat bgra(static_cast<int>(t.mHeight), static_cast<int>(t.mWidth), CV_8UC4, t.pcData);
+  cv::Mat image(bgra.rows, bgra.cols, CV_8UC3);
+  const int from_to[] = {0, 0, 1, 1, 2, 2};
+  cv::mixChannels(&bgra, 1, &image, 1, from_to, 3);
+  return image;
+}
+
 /// Each material's base-colour (else diffuse) texture as 8-bit BGR, empty for a material
 /// without one: embedded (a glb's images) or a file beside the mesh.
 std::vector<cv::Mat> material_textures(const aiScene& ai, const fs::path& path) {
   std::vector<cv::Mat> out(ai.mNumMaterials);
   for (unsigned k = 0; k < ai.mNumMaterials; ++k) {
     aiString name;
-    const aiMaterial& mat = *ai.mMaterials[k];
-    if (mat.GetTexture(aiTextureType_BASE_COLOR, 0, &name) != AI_SUCCESS &&
-        mat.GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS)
-      continue;
-    constexpr int kFlags = cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION;
-    cv::Mat image;
-    if (const aiTexture* t = ai.GetEmbeddedTexture(name.C_Str())) {
-      if (t->mHeight == 0) {  // compressed (PNG, JPEG): mWidth is its size in bytes
-        const cv::Mat bytes(1, static_cast<int>(t->mWidth), CV_8UC1, t->pcData);
-        image = cv::imdecode(bytes, kFlags);
-      } else {  // raw BGRA texels
-        const cv::Mat bgra(static_cast<int>(t->mHeight), static_cast<int>(t->mWidth), CV_8UC4,
-                           t->pcData);
-        image.create(bgra.rows, bgra.cols, CV_8UC3);
-        const int from_to[] = {0, 0, 1, 1, 2, 2};
-        cv::mixChannels(&bgra, 1, &image, 1, from_to, 3);
-      }
-    } else {
-      image = cv::imread((path.parent_path() / name.C_Str()).string(), kFlags);
-    }
+    if (!material_texture_name(*ai.mMaterials[k], name)) continue;
+    const aiTexture* t = ai.GetEmbeddedTexture(name.C_Str());
+    cv::Mat image = t ? decode_embedded(*t)
+                      : cv::imread((path.parent_path() / name.C_Str()).string(), kImageFlags);
     if (image.empty())
       throw InputError(path.string(), "material " + std::to_string(k),
                        std::string("texture \"") + name.C_Str() + "\" cannot be read or decoded");
@@ -223,14 +229,15 @@ cv::Mat read_texture(Assimp::IOSystem& io, const std::string& where) {
   if (f->Read(bytes.data(), 1, n) != n) return {};
   try {
     const cv::Mat encoded(1, static_cast<int>(n), CV_8UC1, bytes.data());
-    return cv::imdecode(encoded, cv::IMREAD_COLOR | cv::IMREAD_IGNORE_ORIENTATION);
+    return cv::imdecode(encoded, kImageFlags);
   } catch (const cv::Exception&) {  // e.g. over OpenCV's pixel-count limit
     return {};
   }
 }
 
-/// Each material's diffuse colour and diffuse texture, the texture read through `io` from beside
-/// `file` (a material whose texture is missing or cannot be decoded keeps its colour alone).
+/// Each material's diffuse colour and base-colour (else diffuse) texture: embedded, or read
+/// through `io` from beside `file` (a material whose texture is missing or cannot be decoded
+/// keeps its colour alone).
 std::vector<MaterialLook> material_looks(const aiScene& ai, Assimp::IOSystem& io,
                                          const std::string& file) {
   std::vector<MaterialLook> out(ai.mNumMaterials);
@@ -246,7 +253,11 @@ std::vector<MaterialLook> material_looks(const aiScene& ai, Assimp::IOSystem& io
       }
     }
     aiString name;
-    if (mat.GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS) continue;
+    if (!material_texture_name(mat, name)) continue;
+    if (const aiTexture* t = ai.GetEmbeddedTexture(name.C_Str())) {
+      out[k].texture = decode_embedded(*t);
+      continue;
+    }
     std::string rel = name.C_Str();
     std::replace(rel.begin(), rel.end(), '\\', '/');
     // Beside the model as named, else by its file name alone there (exports often keep the

@@ -67,9 +67,6 @@ double model_stretch(const Vec3f& want, const FurnitureEntry& e) {
   return worst;
 }
 
-/// The model for an item, drawn from those within 0.2 of the best stretch; a model the library
-/// leaves out is struck off and the draw repeated. Nothing when the class has no usable model
-/// or the best one would be stretched more than the library's max_stretch.
 /// The catalogue category whose models a distractor of ours takes ("" for none: pictures,
 /// mirrors, appliances and the like keep their boxes).
 std::string distractor_model_category(const std::string& category) {
@@ -89,6 +86,9 @@ const std::vector<FurnitureLibrary::Ref>& model_candidates(const FurnitureLibrar
   return lib.models_in_category(distractor_model_category(category));
 }
 
+/// The model for an item, drawn from those within 0.2 of the best stretch; a model the library
+/// leaves out is struck off and the draw repeated. Nothing when the class has no usable model
+/// or the best one would be stretched more than the library's max_stretch.
 const Scene* choose_model(const FurnitureLibrary& lib, const procgen::Item& it, Rng& rng,
                           FurnitureLibrary::Ref& chosen) {
   std::vector<std::pair<double, FurnitureLibrary::Ref>> left;
@@ -111,10 +111,12 @@ const Scene* choose_model(const FurnitureLibrary& lib, const procgen::Item& it, 
   return nullptr;
 }
 
-/// Appends `model` (its own frame: centred on x and z, base at y = 0, size `have`) scaled per axis
-/// to the item's size, turned and moved to its pose, as object `object_id`.
-void emit_model(const Scene& model, const Vec3f& have, const procgen::Item& it, int object_id,
-                Scene& scene) {
+/// Appends `model` (entry's, in its own frame: centred on x and z, base at y = 0, the entry's size)
+/// scaled per axis to the item's size, turned and moved to its pose, as object `object_id`.
+void emit_model(const Scene& model, const FurnitureEntry& entry, const procgen::Item& it,
+                int object_id, Scene& scene) {
+  const Vec3f have(static_cast<float>(entry.width), static_cast<float>(entry.height),
+                   static_cast<float>(entry.depth));
   Vec3f k = Vec3f::Ones();
   for (int a = 0; a < 3; ++a) k[a] = have[a] > 1e-6f ? it.size[a] / have[a] : 1.f;
   const auto base = static_cast<int>(scene.positions.size());
@@ -210,10 +212,7 @@ Scene generate_house_with(const std::string& id, uint64_t seed, const HouseSetti
       }
       if (model) {
         const FurnitureEntry& e = furniture->entry(ref);
-        emit_model(*model,
-                   Vec3f(static_cast<float>(e.width), static_cast<float>(e.height),
-                         static_cast<float>(e.depth)),
-                   it, o.id, scene);
+        emit_model(*model, e, it, o.id, scene);
         if (credits)
           credits->push_back({o.id, o.name, e.id, e.name, e.creator,
                               furniture->catalogue(ref).license, furniture->catalogue(ref).id});
