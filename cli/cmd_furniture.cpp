@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -34,6 +35,48 @@ std::string two_decimals(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);
   return b;
+}
+
+// --json: the catalogues and their listed entries, with the load figures of those read.
+void print_json(const std::vector<FurnitureCatalog>& cats,
+                const std::function<bool(const FurnitureEntry&)>& listed,
+                const std::map<std::string, std::pair<size_t, double>>& loaded) {
+  json out = json::array();
+  for (const FurnitureCatalog& c : cats) {
+    json es = json::array();
+    for (const FurnitureEntry& e : c.entries) {
+      if (!listed(e)) continue;
+      json j = {{"index", e.index},
+                {"id", e.id},
+                {"name", e.name},
+                {"catalog_category", e.catalog_category},
+                {"tags", e.tags},
+                {"creator", e.creator},
+                {"model", e.model},
+                {"size_m", {e.width, e.height, e.depth}},
+                {"elevation_m", e.elevation},
+                {"door_or_window", e.door_or_window},
+                {"kind", to_string(e.kind)},
+                {"category", e.category},
+                {"goal", e.goal},
+                {"rule", e.rule}};
+      const auto it = loaded.find(c.path + "#" + std::to_string(e.index));
+      if (it != loaded.end()) {
+        j["triangles"] = it->second.first;
+        j["load_seconds"] = it->second.second;
+      }
+      es.push_back(j);
+    }
+    out.push_back({{"path", c.path},
+                   {"id", c.id},
+                   {"name", c.name},
+                   {"version", c.version},
+                   {"license", c.license},
+                   {"provider", c.provider},
+                   {"content_hash", c.content_hash},
+                   {"entries", es}});
+  }
+  std::cout << json({{"catalogues", out}}).dump(2) << "\n";
 }
 
 int run(const Options& o) {
@@ -79,42 +122,7 @@ int run(const Options& o) {
   }
 
   if (o.json_out) {
-    json out = json::array();
-    for (const FurnitureCatalog& c : cats) {
-      json es = json::array();
-      for (const FurnitureEntry& e : c.entries) {
-        if (!listed(e)) continue;
-        json j = {{"index", e.index},
-                  {"id", e.id},
-                  {"name", e.name},
-                  {"catalog_category", e.catalog_category},
-                  {"tags", e.tags},
-                  {"creator", e.creator},
-                  {"model", e.model},
-                  {"size_m", {e.width, e.height, e.depth}},
-                  {"elevation_m", e.elevation},
-                  {"door_or_window", e.door_or_window},
-                  {"kind", to_string(e.kind)},
-                  {"category", e.category},
-                  {"goal", e.goal},
-                  {"rule", e.rule}};
-        const auto it = loaded.find(c.path + "#" + std::to_string(e.index));
-        if (it != loaded.end()) {
-          j["triangles"] = it->second.first;
-          j["load_seconds"] = it->second.second;
-        }
-        es.push_back(j);
-      }
-      out.push_back({{"path", c.path},
-                     {"id", c.id},
-                     {"name", c.name},
-                     {"version", c.version},
-                     {"license", c.license},
-                     {"provider", c.provider},
-                     {"content_hash", c.content_hash},
-                     {"entries", es}});
-    }
-    std::cout << json({{"catalogues", out}}).dump(2) << "\n";
+    print_json(cats, listed, loaded);
     return kExitOk;
   }
 
