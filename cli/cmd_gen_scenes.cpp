@@ -1,7 +1,9 @@
-// beyond gen-scenes --out DIR --count N --seed S [--train K] [--prefix house]
+// beyond gen-scenes --out DIR --count N --seed S [--train K] [--prefix house] [--layout
+// classic|open]
 //                   [--furniture PATH]... [--furniture-max-triangles T]: writes N procedural
 // houses <prefix>_<ii> (each a .glb plus its semantic sidecar, house i seeded with
-// derive_seed(S, i)) and DIR/manifest.json; the last K houses form the "train" split. With
+// derive_seed(S, i)) and DIR/manifest.json; the last K houses form the "train" split.
+// --layout open adds open plans and doors between neighbouring rooms. With
 // --furniture, goal-class objects (and distractors of kinds the catalogues have) are real Sweet
 // Home 3D models from those catalogues, and the manifest credits each model and records the
 // catalogues' content hashes.
@@ -32,6 +34,8 @@ struct Options {
   uint64_t seed = 1;
   int train = 0;
   std::string prefix = "house";
+  std::string layout = "classic";
+  std::optional<double> max_detour;
   std::vector<std::string> furniture;
   size_t furniture_max_triangles = FurnitureLibrary::Options{}.max_triangles;
   double furniture_max_stretch = FurnitureLibrary::Options{}.max_stretch;
@@ -101,6 +105,9 @@ int run(const Options& o) {
     throw UsageError("--furniture-max-triangles must be at least 12");
   if (!(o.furniture_max_stretch >= 0.0) || !std::isfinite(o.furniture_max_stretch))
     throw UsageError("--furniture-max-stretch must be a number >= 0");
+  if (o.max_detour && !(std::isfinite(*o.max_detour) &&
+                        (*o.max_detour == 0.0 || (*o.max_detour >= 2.0 && *o.max_detour <= 50.0))))
+    throw UsageError("--max-detour must be 0 (no doors added) or in [2, 50]");
   // Catalogues are read before anything is written, so a bad one leaves the folder untouched.
   std::optional<FurnitureLibrary> furniture;
   if (!o.furniture.empty()) {
@@ -115,7 +122,8 @@ int run(const Options& o) {
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw InputError(o.out, "", "cannot create the output folder");
 
-  const HouseSettings settings;
+  HouseSettings settings = house_layout(o.layout);
+  if (o.max_detour) settings.max_detour = static_cast<float>(*o.max_detour);
   ordered_json scenes = ordered_json::array();
   Progress progress("gen-scenes", static_cast<uint64_t>(o.count));
   for (int i = 0; i < o.count; ++i) {
@@ -145,6 +153,9 @@ int run(const Options& o) {
   manifest["format"] = "beyond-dataset/1";
   manifest["generator"] = "beyond gen-scenes";
   manifest["seed"] = o.seed;
+  // Classic datasets keep the manifest they had; the open layout says so.
+  if (o.layout != "classic") manifest["layout"] = o.layout;
+  if (o.max_detour) manifest["max_detour"] = *o.max_detour;
   if (furniture) {
     manifest["furniture"] = furniture_json(*furniture);
     for (const auto& [model, why] : furniture->skipped())
@@ -171,6 +182,19 @@ BEYOND_COMMAND(gen_scenes, "gen-scenes",
                                 "How many of the last houses form the train split")
                      ->capture_default_str();
                  sub.add_option("--prefix", o->prefix, "Scene id prefix")->capture_default_str();
+                 sub.add_option("--layout", o->layout,
+                                "classic: rooms joined by their door tree and a few extra doors "
+                                "between public rooms; open: also open plans (kitchen, dining and "
+                                "living rooms open into each other) and doors between neighbouring "
+                                "rooms wherever walking between nearby points would take over 8 "
+                                "times the distance")
+                     ->check(CLI::IsMember({"classic", "open"}))
+                     ->capture_default_str();
+                 sub.add_option("--max-detour", o->max_detour,
+                                "Add doors between neighbouring rooms until walking between any "
+                                "two points of different rooms 1-5 m apart takes at most this many "
+                                "times their distance (on the plan, furniture left out); 0 adds "
+                                "none (default: 8 with --layout open, 0 with classic)");
                  sub.add_option("--furniture", o->furniture,
                                 "Sweet Home 3D catalogue (.sh3f) or folder of them; repeatable. "
                                 "Goal-class objects and distractors of kinds they have become real "

@@ -18,6 +18,12 @@
 
 namespace {
 
+/// The pair behind the max ratio, [[x, y, z], [x, y, z]] (source, target).
+beyond::json worst_pair_json(const beyond::ComplexityResult& c) {
+  auto v = [](const beyond::Vec3f& p) { return beyond::json::array({p.x(), p.y(), p.z()}); };
+  return beyond::json::array({v(c.worst_from), v(c.worst_to)});
+}
+
 struct Options {
   std::string scenes;
   std::string categories;
@@ -129,6 +135,7 @@ int run(const Options& o) {
         j["navigation_complexity"] = {{"max_ratio", nav[i].max_ratio},
                                       {"mean_ratio", nav[i].mean_ratio},
                                       {"pairs", nav[i].pairs},
+                                      {"worst_pair", worst_pair_json(nav[i])},
                                       {"agent", body}};
       if (!nav.empty()) j["navmesh_island_areas_m2"] = island_areas[i];
       arr.push_back(j);

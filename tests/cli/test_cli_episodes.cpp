@@ -87,6 +87,44 @@ TEST(CliEpisodes, DemoPipelineEndToEnd) {
   EXPECT_TRUE(fs::exists(w / "episodes" / "summary.json"));
 }
 
+TEST(CliEpisodes, OpenLayoutHousesAreAsEasyToWalkAsTheThesisScenes) {
+  // The thesis' Gibson scenes (Table 6.5) have navigation complexities of 1.3-6.6; the classic
+  // houses 7.7-16.5, as their rooms join only through long corridors.
+  const fs::path w = work() / "open_layout";
+  for (const char* layout : {"classic", "open"})
+    ASSERT_EQ(run("-q gen-scenes --out " + (w / layout).string() +
+                  " --count 6 --train 2 --seed 1 --layout " + layout)
+                  .rc,
+              0);
+  EXPECT_EQ(read_json(w / "open" / "manifest.json")["layout"], "open");
+  EXPECT_FALSE(read_json(w / "classic" / "manifest.json").contains("layout"));
+  auto complexities = [&](const char* layout) {
+    const CliResult r = run("scene-stats --json --scenes " + (w / layout).string() + " --cache " +
+                            (w / "cache").string());
+    EXPECT_EQ(r.rc, 0) << r.err;
+    std::vector<double> v;
+    const json stats = json::parse(r.out);
+    for (const auto& sc : stats["scenes"]) {
+      const json& nc = sc["navigation_complexity"];
+      v.push_back(nc["max_ratio"].get<double>());
+      // The pair behind the maximum is given, and it is that far apart at least.
+      const json& p = nc["worst_pair"];
+      const double dx = p[0][0].get<double>() - p[1][0].get<double>();
+      const double dz = p[0][2].get<double>() - p[1][2].get<double>();
+      EXPECT_GE(std::hypot(dx, dz), 1.0);
+    }
+    return v;
+  };
+  const std::vector<double> classic = complexities("classic"), open = complexities("open");
+  ASSERT_EQ(open.size(), 6u);
+  ASSERT_EQ(classic.size(), 6u);
+  for (size_t i = 0; i < open.size(); ++i) {
+    EXPECT_GE(open[i], 1.3) << "house " << i;
+    EXPECT_LE(open[i], 6.6) << "house " << i;
+    EXPECT_LT(open[i], classic[i]) << "house " << i;
+  }
+}
+
 TEST(CliEpisodes, FurnishedHousesCreditTheirModelsAndMakeEpisodes) {
   // Real data: Debian's sweethome3d-furniture (make deps installs it).
   const fs::path furniture = "/usr/share/sweethome3d/furniture";

@@ -523,6 +523,56 @@ TEST(Procgen, RejectsInconsistentSettings) {
   EXPECT_THROW(generate_house("h", 1, s), UsageError);
 }
 
+TEST(Procgen, LayoutsAreClassicOrOpen) {
+  const HouseSettings classic = house_layout("classic"), open = house_layout("open");
+  EXPECT_FALSE(classic.open_plan);
+  EXPECT_EQ(classic.max_detour, 0.f);
+  EXPECT_TRUE(open.open_plan);
+  EXPECT_EQ(open.max_detour, 8.f);
+  EXPECT_THROW(house_layout("attic"), UsageError);
+  HouseSettings s = open;
+  s.max_detour = 1.5f;  // a walk can never be shorter than the distance: 1.5 would be unmeetable
+  EXPECT_THROW(generate_house("h", 1, s), UsageError);
+  s = open;
+  s.open_width = s.wide_door_width - 0.1f;
+  EXPECT_THROW(generate_house("h", 1, s), UsageError);
+}
+
+TEST(Procgen, OpenLayoutOpensPublicRoomsAndAddsDoorsDeterministically) {
+  const HouseSettings open = house_layout("open");
+  size_t classic_doors = 0, open_doors = 0, openings = 0;
+  for (int i = 0; i < 6; ++i) {
+    const Scene c = generate_house("h", demo_seed(i));
+    const Scene o = generate_house("h", demo_seed(i), open);
+    check_house(o, demo_seed(i));
+    classic_doors += c.doors.size();
+    open_doors += o.doors.size();
+    std::map<int, std::string> type;
+    for (const auto& r : o.rooms) type[r.id] = r.type;
+    for (const auto& d : o.doors) {
+      if (d.width <= open.wide_door_width + 1e-3f) continue;
+      // Only open-plan pairs get openings wider than a wide door.
+      const std::set<std::string> pair = {type[d.room_a], type[d.room_b]};
+      const bool public_pair = pair.count("kitchen") + pair.count("dining room") +
+                                   pair.count("living room") + pair.count("entryway") ==
+                               pair.size();
+      EXPECT_TRUE(public_pair) << *pair.begin() << " / " << *pair.rbegin();
+      ++openings;
+    }
+    for (const char* g : kGoals) {
+      bool found = false;
+      for (const auto& obj : o.objects) found = found || obj.category == g;
+      EXPECT_TRUE(found) << "house " << i << " has no " << g;
+    }
+  }
+  EXPECT_GE(openings, 6u);                       // about two open-plan pairs per house
+  EXPECT_GT(open_doors, classic_doors + 6 * 3);  // neighbours get doors of their own
+  EXPECT_LT(open_doors, classic_doors * 2);      // but not a door on every wall
+  const Scene a = generate_house("house_00", demo_seed(0), open);
+  const Scene b = generate_house("house_00", demo_seed(0), open);
+  expect_same_scene(a, b);
+}
+
 TEST(Procgen, UnreachableBoundsAreAnErrorNotAWrongHouse) {
   HouseSettings s;
   s.min_area_m2 = 5000.f;

@@ -54,6 +54,11 @@ void check_settings(const HouseSettings& s) {
   if (s.min_objects < 0 || s.max_objects < s.min_objects)
     fail("need 0 <= min_objects <= max_objects");
   if (s.max_attempts < 1) fail("max_attempts must be at least 1");
+  if (!std::isfinite(s.open_width) || s.open_width < s.wide_door_width || s.open_width > 6.f)
+    fail("open_width must be in [wide_door_width, 6] m");
+  if (!std::isfinite(s.max_detour) ||
+      (s.max_detour != 0.f && (s.max_detour < 2.f || s.max_detour > 50.f)))
+    fail("max_detour must be 0 (off) or in [2, 50]");
 }
 
 /// The largest |ln(want / have)| over the three axes: how far a model must be stretched.
@@ -229,6 +234,17 @@ Scene generate_house_with(const std::string& id, uint64_t seed, const HouseSetti
 }
 
 }  // namespace
+
+HouseSettings house_layout(const std::string& name) {
+  HouseSettings s;
+  if (name == "classic") return s;
+  if (name == "open") {
+    s.open_plan = true;
+    s.max_detour = 8.f;
+    return s;
+  }
+  throw UsageError("unknown house layout '" + name + "' (classic, open)");
+}
 
 Scene generate_house(const std::string& id, uint64_t seed, const HouseSettings& s) {
   return generate_house_with(id, seed, s, nullptr, nullptr);

@@ -745,6 +745,11 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan) {
       if (linked || !rng.bernoulli(p)) continue;
       add_door(rng, s, plan, static_cast<int>(i), static_cast<int>(j), true, plan.doors);
     }
+  if (s.open_plan) open_public_rooms(rng, s, plan);
+  if (s.max_detour > 0.f) {
+    close_plan_gaps(plan, 10);
+    add_detour_doors(s, plan);
+  }
   const float area = plan.area_m2();
   return area >= s.min_area_m2 && area <= s.max_area_m2;
 }

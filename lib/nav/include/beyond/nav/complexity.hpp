@@ -19,6 +19,9 @@ struct ComplexityResult {
   double max_ratio = 1.0;   ///< 1 when no pair qualified
   double mean_ratio = 1.0;  ///< over the qualifying pairs
   uint64_t pairs = 0;       ///< qualifying (reachable, far enough) pairs measured
+  /// The pair that gave max_ratio (source, target; both zero when no pair qualified), so that a
+  /// user can see which walls make a house hard to walk.
+  Vec3f worst_from = Vec3f::Zero(), worst_to = Vec3f::Zero();
 };
 
 /// Max and mean geodesic / euclidean over sampled point pairs on the navmesh, with exact

@@ -35,7 +35,22 @@ struct HouseSettings {
   int min_objects = 56;               ///< annotated objects per house, lower bound
   int max_objects = 194;              ///< annotated objects per house, upper bound
   int max_attempts = 200;             ///< floor-plan / furnishing draws before giving up
+  /// Open plan: kitchen, dining and living rooms (and an entryway) sharing a wall open into each
+  /// other through one wide opening, drawn per pair (kitchen-dining and dining-living 0.7,
+  /// living-living 0.6, entryway-living 0.5, kitchen-living 0.4). Off: the classic plan.
+  bool open_plan = false;
+  float open_width = 3.2f;  ///< the widest such opening, metres
+  /// When > 0, doors are added between neighbouring rooms until walking between any two points of
+  /// different rooms 1-5 m apart takes at most this many times their distance (walked on the plan,
+  /// through door centres, furniture left out; points on a 0.6 m grid), or no further door helps;
+  /// gaps of up to 1 m between facing walls are closed first. 0: off.
+  float max_detour = 0.f;
 };
+
+/// The classic houses (HouseSettings{}) or the open ones: open plan and max_detour 8, which
+/// brings the navigation complexity of the houses down towards that of real scans (issue 11).
+/// Throws UsageError for another name.
+HouseSettings house_layout(const std::string& name);
 
 /// Generates one house named `id` from `seed` (the id only names it; the draws depend on the seed
 /// alone). One floor at y = 0; rooms have ids 1..n in plan order with rectangular footprints on
