@@ -1,5 +1,5 @@
-// beyond gen-scenes --out DIR --count N --seed S [--train K] [--prefix house] [--layout
-// classic|open]
+// beyond gen-scenes --out DIR --count N --seed S [--train K] [--prefix house]
+//                   [--layout classic|open] [--max-detour R]
 //                   [--furniture PATH]... [--furniture-max-triangles T]: writes N procedural
 // houses <prefix>_<ii> (each a .glb plus its semantic sidecar, house i seeded with
 // derive_seed(S, i)) and DIR/manifest.json; the last K houses form the "train" split.
@@ -184,17 +184,19 @@ BEYOND_COMMAND(gen_scenes, "gen-scenes",
                  sub.add_option("--prefix", o->prefix, "Scene id prefix")->capture_default_str();
                  sub.add_option("--layout", o->layout,
                                 "classic: rooms joined by their door tree and a few extra doors "
-                                "between public rooms; open: also open plans (kitchen, dining and "
-                                "living rooms open into each other) and doors between neighbouring "
+                                "between public rooms; open: also open plans (kitchen, dining, "
+                                "living rooms and entryway open into each other), gaps of up to "
+                                "1 m between facing walls closed, and doors between neighbouring "
                                 "rooms wherever walking between nearby points would take over 8 "
-                                "times the distance")
+                                "times the distance (see --max-detour)")
                      ->check(CLI::IsMember({"classic", "open"}))
                      ->capture_default_str();
                  sub.add_option("--max-detour", o->max_detour,
                                 "Add doors between neighbouring rooms until walking between any "
                                 "two points of different rooms 1-5 m apart takes at most this many "
-                                "times their distance (on the plan, furniture left out); 0 adds "
-                                "none (default: 8 with --layout open, 0 with classic)");
+                                "times their distance (on the plan, furniture left out) or no "
+                                "door helps; 0 adds none and closes no gaps (default: 8 with "
+                                "--layout open, 0 with classic)");
                  sub.add_option("--furniture", o->furniture,
                                 "Sweet Home 3D catalogue (.sh3f) or folder of them; repeatable. "
                                 "Goal-class objects and distractors of kinds they have become real "

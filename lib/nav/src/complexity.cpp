@@ -26,7 +26,7 @@ ComplexityResult navigation_complexity(const NavMesh& navmesh, const ComplexityO
       const double e = static_cast<double>((targets[i] - *src).norm());
       if (e < o.min_euclidean) continue;
       const double r = std::max(1.0, d[i].distance / e);
-      if (r > res.max_ratio) {
+      if (r > res.max_ratio || res.pairs == 0) {
         res.max_ratio = r;
         res.worst_from = *src;
         res.worst_to = targets[i];

@@ -70,6 +70,21 @@ struct Plan {
 /// when this draw did not work out (the caller retries with further draws of the same rng).
 bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan);
 
+/// A value for an unordered pair of room types.
+struct RoomPairValue {
+  const char* a;
+  const char* b;
+  double value;
+};
+/// The value of the first entry naming {a, b} in either order; 0 when none does.
+template <size_t N>
+double room_pair_value(const RoomPairValue (&table)[N], const std::string& a,
+                       const std::string& b) {
+  for (const RoomPairValue& e : table)
+    if ((a == e.a && b == e.b) || (a == e.b && b == e.a)) return e.value;
+  return 0.0;
+}
+
 /// Open plan (HouseSettings::open_plan): draws, per pair of public rooms sharing a wall, whether
 /// they open into each other; an opening replaces the doors they had between them.
 void open_public_rooms(Rng& rng, const HouseSettings& s, Plan& plan);
@@ -77,13 +92,12 @@ void open_public_rooms(Rng& rng, const HouseSettings& s, Plan& plan);
 /// could cross) where the grown room overlaps no other; returns how many gaps were closed. The
 /// doors stay on their walls. Deterministic, no draws.
 int close_plan_gaps(Plan& plan, int max_gap_dm);
-/// Adds doors until plan_max_detour is at most s.max_detour, or no door on the walls between the
-/// worst pair shortens its walk; returns how many were added. Deterministic, no draws.
+/// Adds doors until walking on the plan (straight lines inside rooms, through door centres)
+/// between any two points of different rooms 1-5 m apart (a 0.6 m grid 0.4 m clear of the walls)
+/// takes at most s.max_detour times their distance, leaving out room pairs that no door on the
+/// walls between the worst pair's points helps; returns how many were added. Deterministic, no
+/// draws.
 int add_detour_doors(const HouseSettings& s, Plan& plan);
-/// The worst ratio of the walk on the plan (straight lines inside rooms, through door centres) to
-/// the distance, over pairs of points in different rooms 1-5 m apart on a 0.6 m grid 0.4 m clear of
-/// the walls (infinity when the doors do not join some pair).
-float plan_max_detour(const Plan& plan);
 
 // ---- meshes ----------------------------------------------------------------------------------
 

@@ -22,7 +22,10 @@ struct P2 {
 };
 
 float dist2d(const P2& a, const P2& b) {
-  return std::hypot(a.x - b.x, a.z - b.z);
+  // sqrt of a sum of squares is exactly rounded everywhere (std::hypot is not), so that the
+  // houses stay byte-identical across machines: ties between door candidates are common.
+  const float dx = a.x - b.x, dz = a.z - b.z;
+  return std::sqrt(dx * dx + dz * dz);
 }
 
 P2 door_centre(const PlanDoor& d) {
@@ -31,13 +34,12 @@ P2 door_centre(const PlanDoor& d) {
 
 /// Probability that two public rooms sharing a wall open into each other.
 double opening_probability(const std::string& a, const std::string& b) {
-  auto is = [&](const char* x, const char* y) { return (a == x && b == y) || (a == y && b == x); };
-  if (is("kitchen", "dining room")) return 0.7;
-  if (is("dining room", "living room")) return 0.7;
-  if (is("living room", "living room")) return 0.6;
-  if (is("entryway", "living room")) return 0.5;
-  if (is("kitchen", "living room")) return 0.4;
-  return 0.0;
+  static const RoomPairValue kOpenings[] = {{"kitchen", "dining room", 0.7},
+                                            {"dining room", "living room", 0.7},
+                                            {"living room", "living room", 0.6},
+                                            {"entryway", "living room", 0.5},
+                                            {"kitchen", "living room", 0.4}};
+  return room_pair_value(kOpenings, a, b);
 }
 
 /// The doors' graph: for each room, the doors on its walls.
@@ -146,12 +148,15 @@ void open_public_rooms(Rng& rng, const HouseSettings& s, Plan& plan) {
       const float span = dm(sh.hi) - dm(sh.lo) - 2.f * (jamb + 0.3f);
       const float w = std::min(s.open_width, std::floor(span * 10.f) * 0.1f);
       if (w < s.wide_door_width) continue;
-      // The opening replaces the doors the two rooms had between them.
+      // The opening replaces the doors the two rooms had between them (on a copy: should it not
+      // fit, the doors stay, and so does the door graph).
       const int a = static_cast<int>(i), b = static_cast<int>(j);
-      plan.doors.erase(std::remove_if(plan.doors.begin(), plan.doors.end(),
-                                      [&](const PlanDoor& d) { return d.a == a && d.b == b; }),
-                       plan.doors.end());
-      add_door_near(s, plan, a, b, sh, 0.5f * (dm(sh.lo) + dm(sh.hi)), w);
+      Plan trial = plan;
+      trial.doors.erase(std::remove_if(trial.doors.begin(), trial.doors.end(),
+                                       [&](const PlanDoor& d) { return d.a == a && d.b == b; }),
+                        trial.doors.end());
+      if (add_door_near(s, trial, a, b, sh, 0.5f * (dm(sh.lo) + dm(sh.hi)), w))
+        plan = std::move(trial);
     }
 }
 
@@ -257,12 +262,6 @@ int room_at(const Plan& plan, P2 p) {
 
 }  // namespace
 
-float plan_max_detour(const Plan& plan) {
-  return worst_pair(plan, plan_points(plan),
-                    std::vector<char>(plan.rooms.size() * plan.rooms.size(), 0))
-      .ratio;
-}
-
 int add_detour_doors(const HouseSettings& s, Plan& plan) {
   const std::vector<PlanPoint> pts = plan_points(plan);
   const size_t n_rooms = plan.rooms.size();
@@ -320,7 +319,9 @@ int add_detour_doors(const HouseSettings& s, Plan& plan) {
       plan = std::move(best);
       ++added;
     } else {
+      // No door helps this pair of rooms: neither way round is tried again.
       skip[static_cast<size_t>(w.from.room) * n_rooms + static_cast<size_t>(w.to.room)] = 1;
+      skip[static_cast<size_t>(w.to.room) * n_rooms + static_cast<size_t>(w.from.room)] = 1;
     }
   }
   return added;

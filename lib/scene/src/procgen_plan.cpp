@@ -536,23 +536,23 @@ bool add_door(Rng& rng, const HouseSettings& s, const Plan& plan, int a, int b, 
 }
 
 double extra_door_probability(const std::string& a, const std::string& b) {
-  auto is = [&](const char* x, const char* y) { return (a == x && b == y) || (a == y && b == x); };
-  if (is("kitchen", "dining room")) return 0.85;
-  if (is("dining room", "living room")) return 0.7;
-  if (is("kitchen", "living room")) return 0.35;
-  if (is("living room", "living room")) return 0.5;
-  if (is("entryway", "living room")) return 0.6;
-  if (is("entryway", "dining room")) return 0.3;
-  if (is("laundry", "garage")) return 0.5;
-  if (is("kitchen", "garage")) return 0.3;
-  if (is("office", "living room")) return 0.15;
-  // Second entrances from a hallway into public rooms (loops in the door graph).
-  if (is("hallway", "living room")) return 0.5;
-  if (is("hallway", "dining room")) return 0.4;
-  if (is("hallway", "kitchen")) return 0.3;
-  if (is("hallway", "entryway")) return 0.3;
-  if (is("hallway", "office")) return 0.2;
-  return 0.0;
+  static const RoomPairValue kExtraDoors[] = {
+      {"kitchen", "dining room", 0.85},
+      {"dining room", "living room", 0.7},
+      {"kitchen", "living room", 0.35},
+      {"living room", "living room", 0.5},
+      {"entryway", "living room", 0.6},
+      {"entryway", "dining room", 0.3},
+      {"laundry", "garage", 0.5},
+      {"kitchen", "garage", 0.3},
+      {"office", "living room", 0.15},
+      // Second entrances from a hallway into public rooms (loops in the door graph).
+      {"hallway", "living room", 0.5},
+      {"hallway", "dining room", 0.4},
+      {"hallway", "kitchen", 0.3},
+      {"hallway", "entryway", 0.3},
+      {"hallway", "office", 0.2}};
+  return room_pair_value(kExtraDoors, a, b);
 }
 
 }  // namespace
@@ -746,12 +746,12 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan) {
       add_door(rng, s, plan, static_cast<int>(i), static_cast<int>(j), true, plan.doors);
     }
   if (s.open_plan) open_public_rooms(rng, s, plan);
-  if (s.max_detour > 0.f) {
-    close_plan_gaps(plan, 10);
-    add_detour_doors(s, plan);
-  }
+  if (s.max_detour > 0.f) close_plan_gaps(plan, 10);
   const float area = plan.area_m2();
-  return area >= s.min_area_m2 && area <= s.max_area_m2;
+  if (area < s.min_area_m2 || area > s.max_area_m2) return false;
+  // Last: the detour doors cost the most, and change no area.
+  if (s.max_detour > 0.f) add_detour_doors(s, plan);
+  return true;
 }
 
 }  // namespace beyond::procgen
