@@ -7,8 +7,12 @@
 //  - BM_EmbreeCeiling: the same rays (same poses, same 4x4 tiles, same directions) traced with bare
 //    rtcIntersect16 and the coherent flag on the RayScene's own Embree scene, and nothing else:
 //    per packet only the ray fields Embree needs are written, and the hits are not read.
-// At exit the run prints render fps / ceiling fps per size and thread count (medians when run
-// with repetitions). On a shared machine run
+//  - BM_RenderRgbColours / BM_RenderRgbTextured: shaded RGB frames of the house (vertex colours)
+//    and of the same house generated with textures (structure textured, 64 x 64 texels a metre,
+//    nearest texel).
+// At exit the run prints render fps / ceiling fps per size and thread count, and textured RGB
+// against vertex-colour RGB and against depth + semantic (medians when run with repetitions). On a
+// shared machine run
 //   bench_sensors --benchmark_repetitions=9 --benchmark_enable_random_interleaving=true
 // so that load changes hit the render and the ceiling runs alike.
 #include <beyond/core/rng.hpp>
@@ -40,6 +44,9 @@ struct World {
   std::unique_ptr<RayScene> rays;
   std::unique_ptr<SceneAppearance> look;
   std::vector<CameraPose> poses;
+  /// The same house generated with textures (HouseSettings::textures: floors, walls and ceilings;
+  /// the geometry is the same, so it shares `rays`).
+  std::unique_ptr<SceneAppearance> textured_look;
 };
 
 const World& world() {
@@ -49,6 +56,10 @@ const World& world() {
     x.rays = std::make_unique<RayScene>(x.scene);
     x.look = std::make_unique<SceneAppearance>(x.scene);
     x.poses = bench::room_poses(x.scene);
+    HouseSettings textured;
+    textured.textures = true;
+    x.textured_look =
+        std::make_unique<SceneAppearance>(generate_house("bench", derive_seed(1, 0), textured));
     return x;
   }();
   return w;
@@ -79,6 +90,31 @@ void BM_RenderDepthSemantic(benchmark::State& state) {
   state.counters["Mrays/s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * camera.width() * camera.height() * 1e-6,
       benchmark::Counter::kIsRate);
+}
+
+/// RGB (shaded, as the RGB sensor presets) of the vertex-coloured house (range(2) == 0) or of its
+/// textured copy (1).
+void render_rgb(benchmark::State& state, bool with_textures) {
+  const World& w = world();
+  SensorSpec spec = bench_spec(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  spec.rgb_shading = true;
+  const Camera camera(spec);
+  const SceneAppearance& look = with_textures ? *w.textured_look : *w.look;
+  Frame frame;
+  size_t i = static_cast<size_t>(state.thread_index());
+  for (auto _ : state) {
+    render(*w.rays, look, camera, w.poses[i % w.poses.size()], kSensorRgb, frame);
+    benchmark::DoNotOptimize(frame.rgb.data());
+    i += static_cast<size_t>(state.threads());
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+void BM_RenderRgbColours(benchmark::State& state) {
+  render_rgb(state, false);
+}
+void BM_RenderRgbTextured(benchmark::State& state) {
+  render_rgb(state, true);
 }
 
 void BM_EmbreeCeiling(benchmark::State& state) {
@@ -131,20 +167,15 @@ void BM_EmbreeCeiling(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_RenderDepthSemantic)
-    ->Args({128, 128})
-    ->Args({640, 480})
-    ->Threads(1)
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EmbreeCeiling)
-    ->Args({128, 128})
-    ->Args({640, 480})
-    ->Threads(1)
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMicrosecond);
+/// Every benchmark here: 128 x 128 and 640 x 480, on 1 and 2 threads, wall-clock rates.
+void sizes_and_threads(benchmark::internal::Benchmark* b) {
+  b->Args({128, 128})->Args({640, 480})->Threads(1)->Threads(2)->UseRealTime();
+  b->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK(BM_RenderDepthSemantic)->Apply(sizes_and_threads);
+BENCHMARK(BM_RenderRgbColours)->Apply(sizes_and_threads);
+BENCHMARK(BM_RenderRgbTextured)->Apply(sizes_and_threads);
+BENCHMARK(BM_EmbreeCeiling)->Apply(sizes_and_threads);
 
 /// Console output plus, at the end, render fps / ceiling fps for each size and thread count.
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -159,29 +190,38 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const auto it = r.counters.find("fps");
       if (it == r.counters.end()) continue;
       const std::string name = r.run_name.str();
-      const bool ceiling = name.rfind("BM_EmbreeCeiling", 0) == 0;
+      const std::string family = name.substr(0, name.find('/'));
       const std::string key = name.substr(name.find('/'));  // "/128/128/real_time/threads:1"
-      auto& table = ceiling ? ceiling_ : render_;
+      auto& table = fps_[family];
       if (median || medians_.count(name) == 0) table[key] = it->second.value;
       if (median) medians_.insert(name);
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    if (render_.empty()) return;
-    std::printf("\nrender / bare rtcIntersect16 ceiling (same rays, same run):\n");
-    for (const auto& [key, fps] : render_) {
-      const auto c = ceiling_.find(key);
-      if (c == ceiling_.end() || !(c->second > 0)) continue;
-      std::printf("  %-36s render %9.1f fps  ceiling %9.1f fps  ratio %5.1f %%\n", key.c_str(), fps,
-                  c->second, 100.0 * fps / c->second);
-    }
+    ratios("BM_RenderDepthSemantic", "BM_EmbreeCeiling",
+           "render / bare rtcIntersect16 ceiling (same rays, same run)");
+    ratios("BM_RenderRgbTextured", "BM_RenderRgbColours",
+           "textured RGB / vertex-colour RGB (shaded, same rays, same run)");
+    ratios("BM_RenderRgbTextured", "BM_RenderDepthSemantic",
+           "textured RGB / depth + semantic (same rays, same run)");
     std::printf("  (%zu poses, %zu triangles)\n", world().poses.size(),
                 world().scene.num_triangles());
   }
 
  private:
-  std::map<std::string, double> render_, ceiling_;
+  void ratios(const std::string& a, const std::string& b, const char* title) const {
+    const auto ta = fps_.find(a), tb = fps_.find(b);
+    if (ta == fps_.end() || tb == fps_.end()) return;
+    std::printf("\n%s:\n", title);
+    for (const auto& [key, fps] : ta->second) {
+      const auto c = tb->second.find(key);
+      if (c == tb->second.end() || !(c->second > 0)) continue;
+      std::printf("  %-36s %9.1f fps / %9.1f fps  ratio %5.1f %%\n", key.c_str(), fps, c->second,
+                  100.0 * fps / c->second);
+    }
+  }
+  std::map<std::string, std::map<std::string, double>> fps_;
   std::set<std::string> medians_;
 };
 

@@ -1,5 +1,5 @@
 // beyond gen-scenes --out DIR --count N --seed S [--train K] [--prefix house]
-//                   [--layout classic|open] [--max-detour R]
+//                   [--layout classic|open] [--max-detour R] [--textures]
 //                   [--furniture PATH]... [--furniture-max-triangles T]: writes N procedural
 // houses <prefix>_<ii> (each a .glb plus its semantic sidecar, house i seeded with
 // derive_seed(S, i)) and DIR/manifest.json; the last K houses form the "train" split.
@@ -36,6 +36,7 @@ struct Options {
   std::string prefix = "house";
   std::string layout = "classic";
   std::optional<double> max_detour;
+  bool textures = false;
   std::vector<std::string> furniture;
   size_t furniture_max_triangles = FurnitureLibrary::Options{}.max_triangles;
   double furniture_max_stretch = FurnitureLibrary::Options{}.max_stretch;
@@ -124,6 +125,7 @@ int run(const Options& o) {
 
   HouseSettings settings = house_layout(o.layout);
   if (o.max_detour) settings.max_detour = static_cast<float>(*o.max_detour);
+  settings.textures = o.textures;
   ordered_json scenes = ordered_json::array();
   Progress progress("gen-scenes", static_cast<uint64_t>(o.count));
   for (int i = 0; i < o.count; ++i) {
@@ -156,6 +158,7 @@ int run(const Options& o) {
   // Classic datasets keep the manifest they had; the open layout says so.
   if (o.layout != "classic") manifest["layout"] = o.layout;
   if (o.max_detour) manifest["max_detour"] = *o.max_detour;
+  if (o.textures) manifest["textures"] = true;
   if (furniture) {
     manifest["furniture"] = furniture_json(*furniture);
     for (const auto& [model, why] : furniture->skipped())
@@ -197,6 +200,10 @@ BEYOND_COMMAND(gen_scenes, "gen-scenes",
                                 "times their distance (on the plan, furniture left out) or no "
                                 "door helps; 0 adds none and closes no gaps (default: 8 with "
                                 "--layout open, 0 with classic)");
+                 sub.add_flag(
+                     "--textures", o->textures,
+                     "Textured floors (planks, tiles or concrete by room type), walls and "
+                     "ceilings (plaster), embedded in the glb; the RGB sensor samples them");
                  sub.add_option("--furniture", o->furniture,
                                 "Sweet Home 3D catalogue (.sh3f) or folder of them; repeatable. "
                                 "Goal-class objects and distractors of kinds they have become real "

@@ -98,6 +98,10 @@ TEST(CliEpisodes, OpenLayoutHousesAreAsEasyToWalkAsTheThesisScenes) {
               0);
   EXPECT_EQ(read_json(w / "open" / "manifest.json")["layout"], "open");
   EXPECT_FALSE(read_json(w / "classic" / "manifest.json").contains("layout"));
+  EXPECT_FALSE(read_json(w / "classic" / "manifest.json").contains("textures"));
+  ASSERT_EQ(run("-q gen-scenes --out " + (w / "textured").string() + " --count 1 --textures").rc,
+            0);
+  EXPECT_EQ(read_json(w / "textured" / "manifest.json")["textures"], true);
   auto complexities = [&](const char* layout) {
     const CliResult r = run("scene-stats --json --scenes " + (w / layout).string() + " --cache " +
                             (w / "cache").string());

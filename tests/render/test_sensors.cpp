@@ -9,6 +9,7 @@
 #include <beyond/render/ray_scene.hpp>
 #include <beyond/render/sensors.hpp>
 #include <beyond/scene/io.hpp>
+#include <beyond/scene/procgen.hpp>
 
 #include "../common/test_scenes.hpp"
 
@@ -17,6 +18,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -311,6 +313,95 @@ TEST(Sensors, RgbInterpolatesVertexColours) {
   EXPECT_NEAR(px(32, 0), 188, 2);
   EXPECT_NEAR(px(32, 2), 188, 2);
   EXPECT_EQ(px(32, 1), 0);
+}
+
+TEST(Sensors, RgbOfATexturedQuadIsItsTexels) {
+  // A wall filling the view, textured with a 2 x 2 image: red and green on its top row, blue and
+  // a mid grey below. Texture coordinate (0, 0) is the quad's bottom-left corner.
+  Scene s;
+  s.id = "textured";
+  add_quad(s, {-3.f, -3.f, -3.f}, {3.f, -3.f, -3.f}, {3.f, 5.f, -3.f}, {-3.f, 5.f, -3.f}, 0);
+  const Vec2f a(0, 0), b(1, 0), c(1, 1), d(0, 1);
+  s.uvs = {a, b, c, a, c, d};  // two triangles: (a, b, c) and (a, c, d)
+  Texture tex;
+  tex.name = "four";
+  tex.width = 2;
+  tex.height = 2;
+  tex.rgb = {255, 0, 0,   0,   255, 0,     // top row: red, green
+             0,   0, 255, 128, 128, 128};  // bottom row: blue, grey
+  s.textures = {tex};
+  s.triangle_texture = {0, 0};
+  s.validate("textured");
+  // 90 degrees across 65 pixels, 3 m away: the view spans x in [-3, 3] and y in [-2, 4]; the
+  // texture's rows meet at y = 1 (the image centre) and its columns at x = 0.
+  const Frame f = render_once(s, spec_of(65, 65, 90.0), CameraPose{}, kSensorRgb);
+  auto px = [&](int col, int row) {
+    const size_t i = 3 * static_cast<size_t>(row * 65 + col);
+    return std::array<int, 3>{f.rgb[i], f.rgb[i + 1], f.rgb[i + 2]};
+  };
+  EXPECT_EQ(px(10, 10), (std::array<int, 3>{255, 0, 0}));
+  EXPECT_EQ(px(54, 10), (std::array<int, 3>{0, 255, 0}));
+  EXPECT_EQ(px(10, 54), (std::array<int, 3>{0, 0, 255}));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(px(54, 54)[k], 128, 1);  // sRGB in, sRGB out
+  // Each quadrant is one texel: nearest sampling, no blending across the seams.
+  for (int row : {1, 20, 30})
+    for (int col : {1, 20, 30}) EXPECT_EQ(px(col, row), px(10, 10)) << col << "," << row;
+
+  // Vertex colours tint the texels; coordinates past 1 wrap around.
+  s.colors.assign(s.positions.size(), Vec3f(0.5f, 0.5f, 0.5f));
+  const Frame tinted = render_once(s, spec_of(65, 65, 90.0), CameraPose{}, kSensorRgb);
+  EXPECT_EQ(tinted.rgb[3 * (10 * 65 + 10)], linear_to_srgb8(0.5f));
+  EXPECT_EQ(tinted.rgb[3 * (10 * 65 + 10) + 1], 0);
+  for (auto& uv : s.uvs) uv += Vec2f(3.f, -2.f);
+  s.colors.clear();
+  const Frame wrapped = render_once(s, spec_of(65, 65, 90.0), CameraPose{}, kSensorRgb);
+  for (int row : {10, 54})
+    for (int col : {10, 54})
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(wrapped.rgb[3 * static_cast<size_t>(row * 65 + col) + k], px(col, row)[k]);
+
+  // A texture index past the table, or textures without coordinates, are refused.
+  s.triangle_texture = {0, 1};
+  EXPECT_THROW(SceneAppearance{s}, InputError);
+  EXPECT_THROW(s.validate("textured"), InputError);
+  s.triangle_texture = {0, 0};
+  s.uvs.clear();
+  EXPECT_THROW(SceneAppearance{s}, InputError);
+}
+
+TEST(Sensors, ATexturedHouseDiffersInRgbOnlyAndSurvivesASave) {
+  HouseSettings settings;
+  settings.textures = true;
+  const Scene plain = generate_house("house_t", derive_seed(uint64_t{1}, 0));
+  const Scene textured = generate_house("house_t", derive_seed(uint64_t{1}, 0), settings);
+  // From the middle of the first room, looking along -z, 10 degrees down.
+  const Room& room = plain.rooms.front();
+  Vec2f mid = Vec2f::Zero();
+  for (const Vec2f& p : room.footprint) mid += p / static_cast<float>(room.footprint.size());
+  CameraPose pose;
+  pose.position = Vec3f(mid.x(), 0.f, mid.y());
+  pose.tilt = deg(-10.0);
+  SensorSpec spec = spec_of(64, 64, 79.0);
+  spec.rgb_shading = true;
+  const Frame a = render_once(plain, spec, pose), b = render_once(textured, spec, pose);
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_EQ(a.object_id, b.object_id);
+  size_t differ = 0;
+  for (size_t i = 0; i + 2 < a.rgb.size(); i += 3)
+    differ += a.rgb[i] != b.rgb[i] || a.rgb[i + 1] != b.rgb[i + 1] || a.rgb[i + 2] != b.rgb[i + 2];
+  EXPECT_GT(differ, a.rgb.size() / 3 / 2);  // most of the view is floor, wall or ceiling
+  // Saved and loaded again, the house renders the same bytes.
+  const fs::path dir =
+      fs::temp_directory_path() / ("beyond_textured_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  save_scene(textured, dir);
+  const Scene loaded = load_scene(dir / "house_t.glb");
+  EXPECT_EQ(loaded.textures.size(), textured.textures.size());
+  const Frame c = render_once(loaded, spec, pose);
+  EXPECT_EQ(c.depth, b.depth);
+  EXPECT_TRUE(c.rgb == b.rgb);
+  fs::remove_all(dir);
 }
 
 // --- proximity ----------------------------------------------------------------------------------

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <tuple>
 
 #include <unistd.h>
 #include <array>
@@ -266,6 +268,68 @@ TEST(SaveScene, IsByteDeterministicAndStableThroughAReload) {
   save_scene(load_scene(a / "house_t.glb"), c);
   EXPECT_EQ(read_file(a / "house_t.glb"), read_file(c / "house_t.glb"));
   EXPECT_EQ(read_file(a / "house_t.semantic.json"), read_file(c / "house_t.semantic.json"));
+}
+
+TEST(SaveScene, TexturesAreEmbeddedAndLoadBackWithTheirTriangles) {
+  // The sample house with two textures: one on the floor box (structure), one on object 3's box
+  // and on half of object 7's; the rest stays untextured.
+  Scene s = sample_scene();
+  s.uvs.resize(s.positions.size());
+  for (size_t v = 0; v < s.positions.size(); ++v)
+    s.uvs[v] = Vec2f(0.25f * s.positions[v].x(), 0.5f * s.positions[v].z() + 0.125f);
+  Texture a, b;
+  a.name = "floor_check";
+  a.width = 3;
+  a.height = 2;
+  a.rgb = {10, 20, 30, 40, 50, 60, 70, 80, 90, 255, 0, 0, 0, 255, 0, 0, 0, 255};
+  b.name = "wood";
+  b.width = b.height = 1;
+  b.rgb = {200, 120, 40};
+  s.textures = {a, b};
+  s.triangle_texture.assign(s.triangles.size(), -1);
+  int in_seven = 0;
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    if (s.triangle_object[t] == 0) s.triangle_texture[t] = 0;
+    if (s.triangle_object[t] == 3) s.triangle_texture[t] = 1;
+    if (s.triangle_object[t] == 7 && in_seven++ % 2 == 0) s.triangle_texture[t] = 1;
+  }
+  const fs::path dir = temp_dir("textured"), again = temp_dir("textured_again");
+  save_scene(s, dir);
+  const Scene l = load_scene(dir / "house_t.glb");
+  ASSERT_EQ(l.textures.size(), 2u);
+  EXPECT_EQ(l.textures[0].name, "floor_check");
+  EXPECT_EQ(l.textures[0].width, 3);
+  EXPECT_EQ(l.textures[0].height, 2);
+  EXPECT_EQ(l.textures[0].rgb, a.rgb);  // PNG is lossless
+  EXPECT_EQ(l.textures[1].rgb, b.rgb);
+  ASSERT_EQ(l.triangles.size(), s.triangles.size());
+  ASSERT_EQ(l.triangle_texture.size(), l.triangles.size());
+  // Triangles come back grouped by object and texture: compare them as (object, texture, uvs).
+  auto keyed = [](const Scene& x) {
+    std::multiset<std::tuple<int, int, long, long>> out;
+    for (size_t t = 0; t < x.triangles.size(); ++t) {
+      Vec2f c = Vec2f::Zero();
+      for (int k = 0; k < 3; ++k) c += x.uvs[static_cast<size_t>(x.triangles[t][k])];
+      out.emplace(x.triangle_object[t], x.triangle_texture[t], std::lround(c.x() * 1e4),
+                  std::lround(c.y() * 1e4));
+    }
+    return out;
+  };
+  EXPECT_EQ(keyed(l), keyed(s));
+  // The objects' ids survive although object 7 is now two meshes.
+  std::set<int> ids(l.triangle_object.begin(), l.triangle_object.end());
+  EXPECT_EQ(ids, (std::set<int>{0, 3, 7}));
+  // Deterministic, and stable through a reload.
+  save_scene(l, again);
+  EXPECT_TRUE(read_file(dir / "house_t.glb") == read_file(again / "house_t.glb"));
+  // A scene without textures writes no glTF material (the files it had before stay byte-equal).
+  save_scene(sample_scene(), again);
+  EXPECT_EQ(read_file(again / "house_t.glb").find("\"materials\""), std::string::npos);
+  // A texture index past the table is refused before anything is written.
+  s.triangle_texture[0] = 2;
+  const fs::path bad = temp_dir("textured_bad");
+  EXPECT_THROW(save_scene(s, bad), InputError);
+  EXPECT_FALSE(fs::exists(bad / "house_t.glb"));
 }
 
 TEST(SaveScene, FailedSaveLeavesNoFile) {

@@ -573,6 +573,80 @@ TEST(Procgen, OpenLayoutOpensPublicRoomsAndAddsDoorsDeterministically) {
   expect_same_scene(a, b);
 }
 
+TEST(Procgen, TexturedHousesTextureTheirStructureByRoomAndKeepTheirGeometry) {
+  HouseSettings textured;
+  textured.textures = true;
+  for (int i = 0; i < 3; ++i) {
+    const Scene plain = generate_house("h", demo_seed(i));
+    const Scene t = generate_house("h", demo_seed(i), textured);
+    t.validate("textured house");
+    // Textures add colour only: the same mesh, objects and tables.
+    EXPECT_EQ(t.positions, plain.positions);
+    EXPECT_EQ(t.triangles, plain.triangles);
+    EXPECT_EQ(t.triangle_object, plain.triangle_object);
+    EXPECT_EQ(t.colors, plain.colors);
+    EXPECT_TRUE(plain.textures.empty());
+    // Those in use: planks, tiles, wall and ceiling plaster, and concrete where there is a garage.
+    bool garage = false;
+    for (const auto& r : t.rooms) garage = garage || r.type == "garage";
+    ASSERT_EQ(t.textures.size(), garage ? 5u : 4u);
+    std::map<std::string, int32_t> index;
+    for (size_t k = 0; k < t.textures.size(); ++k)
+      index[t.textures[k].name] = static_cast<int32_t>(k);
+    std::map<std::string, std::set<int32_t>> floor_textures;  // room type -> floor textures seen
+    for (size_t k = 0; k < t.triangles.size(); ++k) {
+      const int32_t tex = t.triangle_texture[k];
+      if (t.triangle_object[k] != 0) {
+        EXPECT_EQ(tex, -1);  // furniture keeps its colours
+        continue;
+      }
+      ASSERT_GE(tex, 0);
+      const Vec3f& a = t.positions[static_cast<size_t>(t.triangles[k][0])];
+      const Vec3f& b = t.positions[static_cast<size_t>(t.triangles[k][1])];
+      const Vec3f& c = t.positions[static_cast<size_t>(t.triangles[k][2])];
+      const Vec3f n = (b - a).cross(c - a).normalized();
+      const Vec3f centre = (a + b + c) / 3.f;
+      if (n.y() > 0.9f && std::fabs(centre.y()) < 1e-3f) {
+        for (const auto& r : t.rooms) {
+          const Rect q = rect_of(r);
+          if (centre.x() > q.x0 && centre.x() < q.x1 && centre.z() > q.z0 && centre.z() < q.z1)
+            floor_textures[r.type].insert(tex);
+        }
+      } else if (n.y() < -0.9f) {
+        EXPECT_EQ(tex, index.at("ceiling_plaster"));
+      } else if (std::fabs(n.y()) < 0.1f) {
+        EXPECT_EQ(tex, index.at("wall_plaster"));
+      }
+    }
+    const std::set<int32_t> tiles{index.at("floor_tiles")}, planks{index.at("floor_planks")};
+    EXPECT_EQ(floor_textures["bathroom"], tiles);
+    EXPECT_EQ(floor_textures["kitchen"], tiles);
+    EXPECT_EQ(floor_textures["bedroom"], planks);
+    EXPECT_EQ(floor_textures["living room"], planks);
+    for (const char* type : {"laundry", "entryway", "pantry"}) {
+      if (floor_textures.count(type)) {
+        EXPECT_EQ(floor_textures[type], tiles) << type;
+      }
+    }
+    if (garage) {
+      EXPECT_EQ(floor_textures["garage"], std::set<int32_t>{index.at("floor_concrete")});
+    }
+  }
+  // Drawn from the seed: the same house twice is the same, another house has other images.
+  const Scene a = generate_house("h", demo_seed(0), textured);
+  const Scene b = generate_house("h", demo_seed(0), textured);
+  const Scene c = generate_house("h", demo_seed(1), textured);
+  ASSERT_EQ(a.textures.size(), b.textures.size());
+  for (size_t k = 0; k < a.textures.size(); ++k) {
+    EXPECT_EQ(a.textures[k].rgb, b.textures[k].rgb);
+    for (const Texture& other : c.textures)
+      if (other.name == a.textures[k].name) {
+        EXPECT_NE(a.textures[k].rgb, other.rgb);
+      }
+  }
+  EXPECT_EQ(a.uvs, b.uvs);
+}
+
 TEST(Procgen, UnreachableBoundsAreAnErrorNotAWrongHouse) {
   HouseSettings s;
   s.min_area_m2 = 5000.f;

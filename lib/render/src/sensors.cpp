@@ -87,6 +87,37 @@ void semantic_color(int32_t object_id, uint8_t rgb[3]) {
 
 // --- SceneAppearance ----------------------------------------------------------------------------
 
+namespace {
+
+/// 8-bit sRGB -> linear [0, 1] (the IEC 61966-2-1 curve).
+float srgb8_to_linear(uint8_t v) {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double c = i / 255.0;
+      t[static_cast<size_t>(i)] =
+          static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return t;
+  }();
+  return table[v];
+}
+
+}  // namespace
+
+/// The nearest texel at texture coordinate uv ((0, 0) the bottom-left corner; both wrap), linear.
+Vec3f SceneAppearance::texel(const Texture& x, const Vec2f& uv) {
+  float fu = uv.x() - std::floor(uv.x()), fv = uv.y() - std::floor(uv.y());
+  if (!std::isfinite(fu) || !std::isfinite(fv)) fu = fv = 0.f;
+  const int col =
+      std::min(x.width - 1, std::max(0, static_cast<int>(fu * static_cast<float>(x.width))));
+  const int row = std::min(
+      x.height - 1, std::max(0, static_cast<int>((1.f - fv) * static_cast<float>(x.height))));
+  const uint8_t* p = &x.rgb[3 * (static_cast<size_t>(row) * static_cast<size_t>(x.width) +
+                                 static_cast<size_t>(col))];
+  return Vec3f(srgb8_to_linear(p[0]), srgb8_to_linear(p[1]), srgb8_to_linear(p[2]));
+}
+
 SceneAppearance::SceneAppearance(const Scene& scene)
     : positions_(scene.positions), triangles_(scene.triangles), colors_(scene.colors) {
   const size_t nv = scene.positions.size();
@@ -102,6 +133,27 @@ SceneAppearance::SceneAppearance(const Scene& scene)
     for (int k = 0; k < 3; ++k)
       if (triangles_[t][k] < 0 || static_cast<size_t>(triangles_[t][k]) >= nv)
         throw InputError(scene.id, "triangle " + std::to_string(t), "vertex index out of range");
+
+  if (!scene.triangle_texture.empty()) {
+    if (scene.triangle_texture.size() != triangles_.size())
+      throw InputError(scene.id, "triangle_texture", "size differs from the triangle count");
+    if (scene.uvs.size() != nv)
+      throw InputError(scene.id, "uvs", "textured triangles need texture coordinates");
+    for (size_t i = 0; i < scene.textures.size(); ++i) {
+      const Texture& x = scene.textures[i];
+      if (x.width <= 0 || x.height <= 0 ||
+          x.rgb.size() != static_cast<size_t>(x.width) * static_cast<size_t>(x.height) * 3)
+        throw InputError(scene.id, "textures[" + std::to_string(i) + "]",
+                         "size does not match its width and height");
+    }
+    textures_ = scene.textures;
+    for (size_t t = 0; t < scene.triangle_texture.size(); ++t)
+      if (scene.triangle_texture[t] < -1 ||
+          scene.triangle_texture[t] >= static_cast<int32_t>(textures_.size()))
+        throw InputError(scene.id, "triangle " + std::to_string(t), "texture index out of range");
+    uvs_ = scene.uvs;
+    tri_texture_ = scene.triangle_texture;
+  }
 
   for (const auto& o : scene.objects) categories_.push_back(o.category);
   std::sort(categories_.begin(), categories_.end());
@@ -161,12 +213,10 @@ int32_t SceneAppearance::sparse_category(int32_t object_id) const {
 }
 
 Vec3f SceneAppearance::color_at(int tri, const Vec3f& point) const {
-  if (colors_.empty() || tri < 0 || static_cast<size_t>(tri) >= triangles_.size())
-    return kDefaultGrey;
+  if (tri < 0 || static_cast<size_t>(tri) >= triangles_.size()) return kDefaultGrey;
+  const int32_t tex = tri_texture_.empty() ? -1 : tri_texture_[static_cast<size_t>(tri)];
+  if (colors_.empty() && tex < 0) return kDefaultGrey;
   const Vec3i& t = triangles_[static_cast<size_t>(tri)];
-  const Vec3f& ca = colors_[static_cast<size_t>(t[0])];
-  const Vec3f& cb = colors_[static_cast<size_t>(t[1])];
-  const Vec3f& cc = colors_[static_cast<size_t>(t[2])];
   const Vec3f& a = positions_[static_cast<size_t>(t[0])];
   const Vec3f v0 = positions_[static_cast<size_t>(t[1])] - a;
   const Vec3f v1 = positions_[static_cast<size_t>(t[2])] - a;
@@ -174,19 +224,35 @@ Vec3f SceneAppearance::color_at(int tri, const Vec3f& point) const {
   const float d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1);
   const float d20 = v2.dot(v0), d21 = v2.dot(v1);
   const float den = d00 * d11 - d01 * d01;
-  if (!(den > 0.f) || !std::isfinite(den)) return (ca + cb + cc) / 3.f;
-  float v = (d11 * d20 - d01 * d21) / den;
-  float w = (d00 * d21 - d01 * d20) / den;
-  if (!std::isfinite(v) || !std::isfinite(w)) return (ca + cb + cc) / 3.f;
-  v = std::max(0.f, v);
-  w = std::max(0.f, w);
-  if (v + w > 1.f) {
-    const float s = v + w;
-    v /= s;
-    w /= s;
+  // A degenerate triangle reads at its centroid: the mean of its vertex colours.
+  float v = 1.f / 3.f, w = 1.f / 3.f;
+  bool degenerate = true;
+  if (den > 0.f && std::isfinite(den)) {
+    const float bv = (d11 * d20 - d01 * d21) / den;
+    const float bw = (d00 * d21 - d01 * d20) / den;
+    if (std::isfinite(bv) && std::isfinite(bw)) {
+      degenerate = false;
+      v = std::max(0.f, bv);
+      w = std::max(0.f, bw);
+      if (v + w > 1.f) {
+        const float s = v + w;
+        v /= s;
+        w /= s;
+      }
+    }
   }
   const float u = 1.f - v - w;
-  return u * ca + v * cb + w * cc;
+  Vec3f c = Vec3f::Ones();
+  if (!colors_.empty()) {
+    const Vec3f& ca = colors_[static_cast<size_t>(t[0])];
+    const Vec3f& cb = colors_[static_cast<size_t>(t[1])];
+    const Vec3f& cc = colors_[static_cast<size_t>(t[2])];
+    c = degenerate ? Vec3f((ca + cb + cc) / 3.f) : Vec3f(u * ca + v * cb + w * cc);
+  }
+  if (tex < 0) return c;
+  const Vec2f uv = u * uvs_[static_cast<size_t>(t[0])] + v * uvs_[static_cast<size_t>(t[1])] +
+                   w * uvs_[static_cast<size_t>(t[2])];
+  return c.cwiseProduct(texel(textures_[static_cast<size_t>(tex)], uv));
 }
 
 // --- rendering ----------------------------------------------------------------------------------

@@ -1,6 +1,7 @@
 /// Geometry loading through assimp: the node tree is walked by hand so that every mesh keeps its
 /// name (aiProcess_PreTransformVertices would merge meshes by material and lose the names).
 #include <beyond/core/error.hpp>
+#include <beyond/core/json_util.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/name_patterns.hpp>
 
@@ -66,6 +67,7 @@ struct Walker {
   std::unordered_map<const aiNode*, const aiNode*> named_parent;  // owner -> its named ancestor
   std::vector<int32_t> tri_element;
   std::vector<int32_t> tri_material;  ///< each triangle's aiScene material index
+  std::vector<char> tri_has_uv;       ///< whether each triangle's mesh has texture coordinates
 
   int32_t element_of(const aiNode* owner) {
     const auto it = element_index.find(owner);
@@ -144,6 +146,7 @@ struct Walker {
                       base + static_cast<int>(face.mIndices[2]));
       scene->triangles.push_back(tri);
       tri_material.push_back(static_cast<int32_t>(m.mMaterialIndex));
+      tri_has_uv.push_back(m.HasTextureCoords(0) ? 1 : 0);
       tri_name.push_back(ni);
       tri_element.push_back(ei);
       if (want_normals && !m.HasNormals()) {
@@ -277,10 +280,10 @@ std::vector<MaterialLook> material_looks(const aiScene& ai, Assimp::IOSystem& io
 Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names,
                        std::vector<int32_t>* triangle_name_index,
                        std::vector<std::string>* element_names,
-                       std::vector<int32_t>* triangle_element,
-                       std::vector<int32_t>* element_parent) {
+                       std::vector<int32_t>* triangle_element, std::vector<int32_t>* element_parent,
+                       bool keep_textures) {
   return io_detail::load_assimp(path, names, triangle_name_index, element_names, triangle_element,
-                                element_parent, nullptr);
+                                element_parent, nullptr, keep_textures);
 }
 
 namespace {
@@ -291,7 +294,8 @@ Scene load_assimp_with(Assimp::Importer& importer, const std::string& file, cons
                        std::vector<std::string>* names, std::vector<int32_t>* triangle_name_index,
                        std::vector<std::string>* element_names,
                        std::vector<int32_t>* triangle_element, std::vector<int32_t>* element_parent,
-                       std::vector<int32_t>* triangle_texture_rgb, bool material_colors = false) {
+                       std::vector<int32_t>* triangle_texture_rgb, bool material_colors = false,
+                       bool keep_textures = false) {
   // Drop point and line primitives during import; surfaces only.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -338,6 +342,45 @@ Scene load_assimp_with(Assimp::Importer& importer, const std::string& file, cons
   if (element_names) *element_names = std::move(w.elements);
   if (triangle_element) *triangle_element = std::move(w.tri_element);
   if (element_parent) *element_parent = std::move(w.element_parent);
+  if (keep_textures && scene.uvs.size() == scene.positions.size()) {
+    // A texture that cannot be read leaves the scene untextured (its geometry and names are what
+    // a dataset needs; the vertex colours still draw it), rather than refusing the scene.
+    std::vector<cv::Mat> images;
+    try {
+      images = material_textures(*ai, path);
+    } catch (const std::exception&) {  // InputError, or OpenCV's own while decoding
+      images.clear();
+    }
+    std::vector<int32_t> of_material(images.size(), -1);
+    for (size_t k = 0; k < images.size(); ++k) {
+      if (images[k].empty() || images[k].type() != CV_8UC3 || images[k].cols > 16384 ||
+          images[k].rows > 16384)
+        continue;  // left untextured: vertex colours draw it
+      Texture tex;
+      // The material's name (ours: the texture's), else the texture's file or "*N".
+      aiString name;
+      if (ai->mMaterials[k]->Get(AI_MATKEY_NAME, name) != AI_SUCCESS || name.length == 0)
+        material_texture_name(*ai->mMaterials[k], name);
+      tex.name = name.C_Str();
+      if (!is_valid_utf8(tex.name)) tex.name = "texture_" + std::to_string(k);
+      tex.width = images[k].cols;
+      tex.height = images[k].rows;
+      tex.rgb.reserve(static_cast<size_t>(tex.width) * static_cast<size_t>(tex.height) * 3);
+      for (int y = 0; y < tex.height; ++y)
+        for (int x = 0; x < tex.width; ++x) {
+          const cv::Vec3b& p = images[k].at<cv::Vec3b>(y, x);
+          tex.rgb.insert(tex.rgb.end(), {p[2], p[1], p[0]});
+        }
+      of_material[k] = static_cast<int32_t>(scene.textures.size());
+      scene.textures.push_back(std::move(tex));
+    }
+    if (!scene.textures.empty()) {
+      scene.triangle_texture.resize(scene.triangles.size());
+      for (size_t t = 0; t < scene.triangles.size(); ++t)
+        scene.triangle_texture[t] =
+            w.tri_has_uv[t] ? of_material[static_cast<size_t>(w.tri_material[t])] : -1;
+    }
+  }
   if (triangle_texture_rgb) {
     const std::vector<cv::Mat> textures = material_textures(*ai, path);
     triangle_texture_rgb->assign(scene.triangles.size(), -1);
@@ -359,13 +402,14 @@ Scene io_detail::load_assimp(const fs::path& path, std::vector<std::string>* nam
                              std::vector<std::string>* element_names,
                              std::vector<int32_t>* triangle_element,
                              std::vector<int32_t>* element_parent,
-                             std::vector<int32_t>* triangle_texture_rgb) {
+                             std::vector<int32_t>* triangle_texture_rgb, bool keep_textures) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), "", "file not found");
   if (fs::is_directory(path, ec)) throw InputError(path.string(), "", "is a folder, not a mesh");
   Assimp::Importer importer;
   return load_assimp_with(importer, path.string(), path, names, triangle_name_index, element_names,
-                          triangle_element, element_parent, triangle_texture_rgb);
+                          triangle_element, element_parent, triangle_texture_rgb, false,
+                          keep_textures);
 }
 
 Scene io_detail::load_assimp_io(const std::string& file, std::unique_ptr<Assimp::IOSystem> io,

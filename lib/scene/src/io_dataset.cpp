@@ -266,10 +266,12 @@ Scene load_scene(const fs::path& path, const LoadOptions& options) {
   }
   std::vector<std::string> names, elements;
   std::vector<int32_t> tri_names, tri_elements, element_parents;
-  Scene scene =
-      load_mesh_assimp(path, &names, &tri_names, &elements, &tri_elements, &element_parents);
-  scene.id = path.stem().string();
+  // A mesh with our sidecar keeps its textures (ours are the generated houses'; the renderer
+  // samples them); other meshes are read for their geometry and names only.
   const fs::path sidecar = sidecar_path_for(path);
+  Scene scene = load_mesh_assimp(path, &names, &tri_names, &elements, &tri_elements,
+                                 &element_parents, is_file(sidecar));
+  scene.id = path.stem().string();
   if (is_file(sidecar)) {
     apply_sidecar(scene, sidecar, names, tri_names);
   } else {

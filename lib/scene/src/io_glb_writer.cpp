@@ -10,6 +10,9 @@
 #include <beyond/core/error.hpp>
 #include <beyond/scene/io.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -88,6 +91,14 @@ class GltfBuilder {
     return static_cast<int>(accessors_.size()) - 1;
   }
 
+  /// Appends an encoded image (PNG bytes) and returns its buffer view, padded to 4 bytes after.
+  int add_image(const std::vector<uint8_t>& bytes) {
+    views_.push_back({{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", bytes.size()}});
+    bin_.append(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    while (bin_.size() % 4) bin_.push_back('\0');
+    return static_cast<int>(views_.size()) - 1;
+  }
+
   int add_indices(const std::vector<uint32_t>& idx) {
     const int view = add_view(kElementArrayBuffer, idx.size() * 4);
     for (uint32_t i : idx) put_u32(bin_, i);
@@ -122,14 +133,20 @@ std::string encode_glb(const Scene& scene, std::vector<MeshObject>* mesh_objects
   const bool has_c = !scene.colors.empty() && scene.colors.size() == nv;
   const bool has_uv = !scene.uvs.empty() && scene.uvs.size() == nv;
 
-  // Triangles grouped by object id: structure (0) first, then ascending ids.
-  std::map<int, std::vector<size_t>> groups;
-  for (size_t t = 0; t < scene.triangles.size(); ++t) groups[scene.triangle_object[t]].push_back(t);
+  // Triangles grouped by object id: structure (0) first, then ascending ids; within an object, by
+  // texture (untextured first), one mesh each, all named after the object.
+  const bool textured = std::any_of(scene.triangle_texture.begin(), scene.triangle_texture.end(),
+                                    [](int32_t t) { return t >= 0; });
+  std::map<std::pair<int, int>, std::vector<size_t>> groups;
+  for (size_t t = 0; t < scene.triangles.size(); ++t)
+    groups[{scene.triangle_object[t], textured ? scene.triangle_texture[t] : -1}].push_back(t);
 
   GltfBuilder b;
   json meshes = json::array(), nodes = json::array(), scene_nodes = json::array();
   std::vector<int32_t> remap(nv, -1);
-  for (const auto& [oid, tris] : groups) {
+  int last_oid = -1;
+  for (const auto& [key, tris] : groups) {
+    const auto [oid, tex] = key;
     std::vector<int32_t> used;  // scene vertex ids in order of first use
     std::vector<uint32_t> idx;
     idx.reserve(tris.size() * 3);
@@ -168,15 +185,50 @@ std::string encode_glb(const Scene& scene, std::vector<MeshObject>* mesh_objects
     const int indices = b.add_indices(idx);
 
     const std::string name = oid == 0 ? std::string("structure") : "object_" + std::to_string(oid);
-    if (oid != 0 && mesh_objects) mesh_objects->emplace_back(name, oid);
+    if (oid != 0 && mesh_objects && oid != last_oid) mesh_objects->emplace_back(name, oid);
+    last_oid = oid;
     json prim = {{"attributes", attributes}, {"indices", indices}, {"mode", kTriangles}};
+    if (tex >= 0) prim["material"] = tex;  // material k shows texture k
     meshes.push_back({{"name", name}, {"primitives", json::array({prim})}});
     scene_nodes.push_back(nodes.size());
     nodes.push_back({{"name", name}, {"mesh", meshes.size() - 1}});
   }
 
+  json materials = json::array(), textures = json::array(), images = json::array();
+  if (textured) {
+    for (size_t k = 0; k < scene.textures.size(); ++k) {
+      const Texture& x = scene.textures[k];
+      cv::Mat bgr(x.height, x.width, CV_8UC3);
+      for (int y = 0; y < x.height; ++y)
+        for (int c = 0; c < x.width; ++c) {
+          const uint8_t* p = &x.rgb[3 * (static_cast<size_t>(y) * static_cast<size_t>(x.width) +
+                                         static_cast<size_t>(c))];
+          bgr.at<cv::Vec3b>(y, c) = cv::Vec3b(p[2], p[1], p[0]);
+        }
+      std::vector<uint8_t> png;
+      if (!cv::imencode(".png", bgr, png))
+        throw Error("cannot save scene '" + scene.id + "': texture " + std::to_string(k) +
+                    " cannot be encoded");
+      images.push_back({{"bufferView", b.add_image(png)}, {"mimeType", "image/png"}});
+      textures.push_back({{"sampler", 0}, {"source", k}});
+      materials.push_back({{"name", x.name},
+                           {"pbrMetallicRoughness",
+                            {{"baseColorTexture", {{"index", k}}},
+                             {"metallicFactor", 0},
+                             {"roughnessFactor", 1}}}});
+    }
+  }
+
   json doc;
   doc["asset"] = {{"version", "2.0"}, {"generator", "beyond"}};
+  if (textured) {
+    // Nearest texels, repeated, as the renderer samples them.
+    doc["samplers"] = json::array(
+        {json{{"magFilter", 9728}, {"minFilter", 9728}, {"wrapS", 10497}, {"wrapT", 10497}}});
+    doc["materials"] = materials;
+    doc["textures"] = textures;
+    doc["images"] = images;
+  }
   doc["scene"] = 0;
   doc["scenes"] = json::array({json{{"nodes", scene_nodes}}});
   doc["nodes"] = nodes;

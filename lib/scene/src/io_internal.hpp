@@ -47,7 +47,8 @@ inline double srgb_to_linear_unit(double c) {
 Scene load_assimp(const fs::path& path, std::vector<std::string>* names,
                   std::vector<int32_t>* triangle_name_index,
                   std::vector<std::string>* element_names, std::vector<int32_t>* triangle_element,
-                  std::vector<int32_t>* element_parent, std::vector<int32_t>* triangle_texture_rgb);
+                  std::vector<int32_t>* element_parent, std::vector<int32_t>* triangle_texture_rgb,
+                  bool keep_textures = false);
 
 /// load_assimp of `file` as the importer opens it through `io` (which it takes over): a model
 /// inside an archive (furniture.cpp). Errors name `display_name`. With `material_colors`, every

@@ -150,6 +150,7 @@ void emit_model(const Scene& model, const FurnitureEntry& entry, const procgen::
   for (const Vec3i& t : model.triangles) {
     scene.triangles.emplace_back(base + t[0], base + t[1], base + t[2]);
     scene.triangle_object.push_back(object_id);
+    if (!scene.triangle_texture.empty()) scene.triangle_texture.push_back(-1);
   }
 }
 
@@ -227,6 +228,7 @@ Scene generate_house_with(const std::string& id, uint64_t seed, const HouseSetti
       scene.objects.push_back(o);
     }
     scene.recompute_object_boxes();
+    if (s.textures) texture_structure(seed, scene);
     return scene;
   }
   throw Error("generate_house(" + id + "): no house satisfies the settings after " +

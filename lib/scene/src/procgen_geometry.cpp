@@ -56,6 +56,8 @@ void MeshOut::box(const Aabb& b, const std::array<Vec3f, 6>& face_colors, int ob
       s_.triangles.emplace_back(base, base + 2, base + 3);
       s_.triangle_object.push_back(object_id);
       s_.triangle_object.push_back(object_id);
+      if (!s_.triangle_texture.empty())
+        s_.triangle_texture.insert(s_.triangle_texture.end(), 2, -1);
     }
   }
 }

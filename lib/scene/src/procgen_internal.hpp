@@ -122,6 +122,11 @@ Vec3f jitter(Rng& rng, const Vec3f& c, float amount);
 /// Floors (top at y = 0), ceilings (bottom at wall_height), walls with door openings, lintels.
 void build_structure(const Plan& plan, const HouseSettings& s, Rng& rng, Scene& scene);
 
+/// HouseSettings::textures: the structure's textures (drawn from derive_seed(seed, "textures")),
+/// texture coordinates for every vertex (world metres on its face's plane) and a texture for
+/// every structure triangle by the way it faces (floor: by its room's type; walls; ceilings).
+void texture_structure(uint64_t seed, Scene& scene);
+
 // ---- furniture -------------------------------------------------------------------------------
 
 /// Quarter turns: k = 0 keeps the model's front at +z, 1 turns it to +x, 2 to -z, 3 to -x.

@@ -27,17 +27,20 @@ size_t Scene::remove_triangles(const std::vector<char>& drop) {
   std::vector<int> keep_vertex(positions.size(), -1);
   size_t out = 0;
   const bool per_tri_object = triangle_object.size() == triangles.size();
+  const bool per_tri_texture = triangle_texture.size() == triangles.size();
   for (size_t t = 0; t < triangles.size(); ++t) {
     if (drop[t]) continue;
     for (int k = 0; k < 3; ++k) keep_vertex[static_cast<size_t>(triangles[t][k])] = 0;
     triangles[out] = triangles[t];
     if (per_tri_object) triangle_object[out] = triangle_object[t];
+    if (per_tri_texture) triangle_texture[out] = triangle_texture[t];
     ++out;
   }
   const size_t removed = triangles.size() - out;
   if (removed == 0) return 0;
   triangles.resize(out);
   if (per_tri_object) triangle_object.resize(out);
+  if (per_tri_texture) triangle_texture.resize(out);
   // Vertices in their old order, renumbered.
   int next = 0;
   for (size_t v = 0; v < positions.size(); ++v)
@@ -94,6 +97,24 @@ void Scene::validate(const std::string& source) const {
         throw InputError(source, "triangle " + std::to_string(t), "vertex index out of range");
   if (triangle_object.size() != triangles.size())
     throw InputError(source, "triangle_object", "size differs from the triangle count");
+  if (!triangle_texture.empty()) {
+    if (triangle_texture.size() != triangles.size())
+      throw InputError(source, "triangle_texture", "size differs from the triangle count");
+    if (uvs.size() != nv)
+      throw InputError(source, "uvs", "textured triangles need texture coordinates");
+    for (size_t t = 0; t < triangle_texture.size(); ++t)
+      if (triangle_texture[t] < -1 || triangle_texture[t] >= static_cast<int32_t>(textures.size()))
+        throw InputError(source, "triangle " + std::to_string(t), "texture index out of range");
+  }
+  for (size_t i = 0; i < textures.size(); ++i) {
+    const Texture& x = textures[i];
+    if (x.width <= 0 || x.height <= 0 || x.width > 16384 || x.height > 16384 ||
+        x.rgb.size() != static_cast<size_t>(x.width) * static_cast<size_t>(x.height) * 3)
+      throw InputError(source, "textures[" + std::to_string(i) + "]",
+                       "size does not match its width and height (1-16384 each)");
+    if (!is_valid_utf8(x.name))
+      throw InputError(source, "textures[" + std::to_string(i) + "].name", "is not UTF-8");
+  }
   std::unordered_set<int> ids;
   for (size_t i = 0; i < objects.size(); ++i) {
     const auto& o = objects[i];

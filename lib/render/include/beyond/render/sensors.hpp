@@ -65,8 +65,9 @@ struct Frame {
 };
 
 /// What the sensors need of a Scene besides its geometry, copied at construction so that the
-/// Scene may go away: triangle vertex indices, positions and linear colours (for RGB), and the
-/// object id -> category index table. Immutable; share it between threads.
+/// Scene may go away: triangle vertex indices, positions, linear colours, texture coordinates and
+/// textures (for RGB), and the object id -> category index table. Immutable; share it between
+/// threads.
 class SceneAppearance {
  public:
   /// Scenes without colours render a uniform grey (linear 0.5). Throws InputError (file =
@@ -100,15 +101,22 @@ class SceneAppearance {
   /// to the plane or the triangle is degenerate.
   float plane_t(int tri, const Vec3f& origin, const Vec3f& dir, float fallback) const;
 
-  /// Linear RGB of triangle `tri` at `point` (a point on it), interpolated from its vertex
-  /// colours with barycentric weights clamped to the triangle.
+  /// Linear RGB of triangle `tri` at `point` (a point on it): its vertex colours interpolated
+  /// with barycentric weights clamped to the triangle; for a textured triangle, the nearest texel
+  /// at the interpolated texture coordinates (wrapping around), times those colours when the
+  /// scene has them.
   Vec3f color_at(int tri, const Vec3f& point) const;
+  bool has_textures() const { return !tri_texture_.empty(); }
 
  private:
   int32_t sparse_category(int32_t object_id) const;
   std::vector<Vec3f> positions_;
   std::vector<Vec3i> triangles_;
   std::vector<Vec3f> colors_;
+  std::vector<Vec2f> uvs_;            ///< only when some triangle is textured
+  std::vector<int32_t> tri_texture_;  ///< Scene::triangle_texture (empty: none)
+  std::vector<Texture> textures_;     ///< Scene::textures (8-bit sRGB, 3 bytes a texel)
+  static Vec3f texel(const Texture& x, const Vec2f& uv);
   std::vector<TriangleInfo> info_;
   std::vector<std::string> categories_;
   std::vector<int32_t> dense_;  ///< category index by object id, for ids below a size limit

@@ -75,11 +75,15 @@ Scene load_scene(const fs::path& path, const SceneLoadChoice& choice);
 /// triangle_element the index into `element_names` of the element it belongs to: the nearest
 /// node, its own or an ancestor, whose name is not anonymous (is_anonymous_node_name), one entry
 /// per such node; element_parent each element's nearest such ancestor (an element too), or -1.
+/// With `keep_textures`, each material's base-colour (else diffuse) texture (embedded, or the
+/// file it names beside the mesh) becomes one of Scene::textures, and the material's triangles
+/// whose mesh has texture coordinates point at it. When a texture cannot be read or decoded, the
+/// scene keeps no textures (its vertex colours draw it); one over 16384 texels a side is left out.
 Scene load_mesh_assimp(const fs::path& path, std::vector<std::string>* names = nullptr,
                        std::vector<int32_t>* triangle_name_index = nullptr,
                        std::vector<std::string>* element_names = nullptr,
                        std::vector<int32_t>* triangle_element = nullptr,
-                       std::vector<int32_t>* element_parent = nullptr);
+                       std::vector<int32_t>* element_parent = nullptr, bool keep_textures = false);
 
 /// Applies a sidecar file to a geometry-only scene (object ids per triangle, tables).
 void apply_sidecar(Scene& scene, const fs::path& sidecar_path,

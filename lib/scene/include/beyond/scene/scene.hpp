@@ -42,6 +42,14 @@ struct Door {
   bool along_x = true;           ///< the opening spans the X axis (wall runs along X)
 };
 
+/// An RGB image a triangle's colour is read from (8-bit sRGB, rows top to bottom; texture
+/// coordinate (0, 0) is the bottom-left corner, as assimp reports them, and both wrap around).
+struct Texture {
+  std::string name;  ///< where it came from or what it shows, e.g. "floor_oak"
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;  ///< width * height * 3 bytes
+};
+
 /// A triangle mesh with per-triangle object ids and the semantic tables.
 struct Scene {
   std::string id;                ///< scene name (file stem), e.g. "house_00"
@@ -51,7 +59,11 @@ struct Scene {
   std::vector<Vec2f> uvs;        ///< per-vertex texture coordinates (empty or positions.size())
   std::vector<Vec3i> triangles;  ///< vertex indices
   std::vector<int32_t> triangle_object;  ///< object id per triangle (0 = structure)
-  std::vector<SceneObject> objects;      ///< sorted by id
+  std::vector<Texture> textures;
+  /// Per triangle: the index of its texture in `textures` (its colour is the texel at its uvs,
+  /// times its vertex colours when it has them), or -1 for none. Empty: no triangle is textured.
+  std::vector<int32_t> triangle_texture;
+  std::vector<SceneObject> objects;  ///< sorted by id
   std::vector<Room> rooms;
   std::vector<Floor> floors;
   std::vector<Door> doors;  ///< known for generated houses; may be empty

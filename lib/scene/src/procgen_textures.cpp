@@ -1,0 +1,197 @@
+// Textures for the generated houses' structure (issue 11): floors by room type (wooden planks,
+// ceramic tiles, concrete), walls and ceilings in plaster, each image drawn for the house from its
+// own random stream. The images are luminance patterns around white; the structure's vertex
+// colours (a colour per room and surface) tint them, so two rooms with the same floor texture
+// still differ. One image covers 1 m x 1 m and repeats: texture coordinates are world metres on
+// the plane each face lies in.
+#include "procgen_internal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace beyond::procgen {
+
+namespace {
+
+constexpr int kSize = 64;  // texels per metre
+
+uint8_t to_byte(float v) {
+  return static_cast<uint8_t>(std::lround(std::min(255.f, std::max(0.f, v))));
+}
+
+/// A grey value per texel, written to all three channels with a slight warm or cool cast.
+Texture grey_texture(const std::string& name, const std::vector<float>& value, const Vec3f& cast) {
+  Texture t;
+  t.name = name;
+  t.width = t.height = kSize;
+  t.rgb.reserve(static_cast<size_t>(kSize) * kSize * 3);
+  for (float v : value)
+    for (int k = 0; k < 3; ++k) t.rgb.push_back(to_byte(v * cast[k]));
+  return t;
+}
+
+/// Smooth tileable value noise in [-amplitude, amplitude]: random values on a cx x cy grid over
+/// the tile, wrapped, blended with a smoothstep. Plain arithmetic only (no libm), so the texels are
+/// the same bits on every machine.
+std::vector<float> value_noise(Rng& rng, int cx, int cy, float amplitude) {
+  std::vector<float> grid(static_cast<size_t>(cx) * static_cast<size_t>(cy));
+  for (float& g : grid) g = frange(rng, -amplitude, amplitude);
+  auto at = [&](int i, int j) {
+    return grid[static_cast<size_t>(((j % cy) + cy) % cy) * static_cast<size_t>(cx) +
+                static_cast<size_t>(((i % cx) + cx) % cx)];
+  };
+  auto smooth = [](float t) { return t * t * (3.f - 2.f * t); };
+  std::vector<float> out(static_cast<size_t>(kSize) * kSize, 0.f);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const float fx = static_cast<float>(x * cx) / kSize, fy = static_cast<float>(y * cy) / kSize;
+      const int i = x * cx / kSize, j = y * cy / kSize;
+      const float tx = smooth(fx - static_cast<float>(i)), ty = smooth(fy - static_cast<float>(j));
+      const float top = at(i, j) + tx * (at(i + 1, j) - at(i, j));
+      const float bottom = at(i, j + 1) + tx * (at(i + 1, j + 1) - at(i, j + 1));
+      out[static_cast<size_t>(y) * kSize + static_cast<size_t>(x)] = top + ty * (bottom - top);
+    }
+  return out;
+}
+
+/// Per-texel grain: uniform noise of the given amplitude.
+void add_grain(Rng& rng, std::vector<float>& v, float amplitude) {
+  for (float& e : v) e += frange(rng, -amplitude, amplitude);
+}
+
+Texture planks(Rng& rng) {
+  // Planks along x, 8 texels (0.125 m) wide, each with a brightness and a dark seam.
+  std::vector<float> v = value_noise(rng, 4, 4, 6.f);
+  const std::vector<float> grain = value_noise(rng, 4, 32, 10.f);  // streaks along the planks
+  const int width = 8;
+  for (int row = 0; row < kSize / width; ++row) {
+    const float shade = frange(rng, 185.f, 240.f);
+    const int joint = irange(rng, 0, kSize - 1);  // where the plank's end meets the next
+    for (int y = row * width; y < (row + 1) * width; ++y)
+      for (int x = 0; x < kSize; ++x) {
+        float& e = v[static_cast<size_t>(y) * kSize + static_cast<size_t>(x)];
+        const bool seam = y == row * width || x == joint;
+        e += seam ? shade - 60.f
+                  : shade + grain[static_cast<size_t>(y) * kSize + static_cast<size_t>(x)];
+      }
+  }
+  add_grain(rng, v, 6.f);
+  return grey_texture("floor_planks", v, Vec3f(1.f, 0.93f, 0.85f));
+}
+
+Texture tiles(Rng& rng) {
+  // Square tiles of 16 or 32 texels (0.25 or 0.5 m) with grout lines.
+  const int size = rng.bernoulli(0.5) ? 16 : 32;
+  std::vector<float> v = value_noise(rng, 4, 4, 4.f);
+  std::vector<float> shade(static_cast<size_t>((kSize / size) * (kSize / size)));
+  for (float& e : shade) e = frange(rng, 220.f, 245.f);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const bool grout = y % size < 1 || x % size < 1;
+      const size_t cell = static_cast<size_t>((y / size) * (kSize / size) + x / size);
+      v[static_cast<size_t>(y) * kSize + static_cast<size_t>(x)] += grout ? 150.f : shade[cell];
+    }
+  add_grain(rng, v, 4.f);
+  return grey_texture("floor_tiles", v, Vec3f(1.f, 1.f, 1.f));
+}
+
+Texture concrete(Rng& rng) {
+  std::vector<float> v = value_noise(rng, 8, 8, 22.f);
+  for (float& e : v) e += 200.f;
+  add_grain(rng, v, 14.f);
+  return grey_texture("floor_concrete", v, Vec3f(1.f, 1.f, 0.98f));
+}
+
+Texture plaster(Rng& rng, const char* name) {
+  std::vector<float> v = value_noise(rng, 8, 8, 9.f);
+  for (float& e : v) e += 238.f;
+  add_grain(rng, v, 5.f);
+  return grey_texture(name, v, Vec3f(1.f, 0.99f, 0.97f));
+}
+
+enum Tex : int32_t { kPlanks, kTiles, kConcrete, kWallPlaster, kCeilingPlaster };
+
+int32_t floor_texture(const std::string& room_type) {
+  if (room_type == "kitchen" || room_type == "bathroom" || room_type == "laundry" ||
+      room_type == "entryway" || room_type == "pantry")
+    return kTiles;
+  if (room_type == "garage") return kConcrete;
+  return kPlanks;
+}
+
+}  // namespace
+
+void texture_structure(uint64_t seed, Scene& scene) {
+  Rng rng(derive_seed(seed, "textures"));
+  scene.textures.clear();
+  scene.textures.push_back(planks(rng));
+  scene.textures.push_back(tiles(rng));
+  scene.textures.push_back(concrete(rng));
+  scene.textures.push_back(plaster(rng, "wall_plaster"));
+  scene.textures.push_back(plaster(rng, "ceiling_plaster"));
+
+  // Texture coordinates: world metres on the plane each vertex's face lies in (boxes have a
+  // vertex per face, so every vertex has its face's normal).
+  scene.uvs.assign(scene.positions.size(), Vec2f::Zero());
+  for (size_t v = 0; v < scene.positions.size(); ++v) {
+    const Vec3f& p = scene.positions[v];
+    const Vec3f n = v < scene.normals.size() ? Vec3f(scene.normals[v].cwiseAbs()) : Vec3f::UnitY();
+    if (n.y() >= n.x() && n.y() >= n.z())
+      scene.uvs[v] = Vec2f(p.x(), -p.z());
+    else if (n.x() >= n.z())
+      scene.uvs[v] = Vec2f(p.z(), p.y());
+    else
+      scene.uvs[v] = Vec2f(p.x(), p.y());
+  }
+  // On a 1/1024 m grid: exact binary fractions, so that the glb's v -> 1 - v flip and back is
+  // exact and a saved house renders the same texels.
+  for (Vec2f& uv : scene.uvs)
+    uv = Vec2f(std::round(uv.x() * 1024.f) / 1024.f, std::round(uv.y() * 1024.f) / 1024.f);
+  scene.triangle_texture.assign(scene.triangles.size(), -1);
+  for (size_t t = 0; t < scene.triangles.size(); ++t) {
+    if (scene.triangle_object[t] != 0) continue;  // furniture keeps its own colours
+    const Vec3i& tri = scene.triangles[t];
+    const Vec3f& a = scene.positions[static_cast<size_t>(tri[0])];
+    const Vec3f& b = scene.positions[static_cast<size_t>(tri[1])];
+    const Vec3f& c = scene.positions[static_cast<size_t>(tri[2])];
+    const Vec3f n = (b - a).cross(c - a);
+    const Vec3f centre = (a + b + c) / 3.f;
+    int32_t tex = kWallPlaster;
+    if (n.y() > 0.f && std::fabs(n.y()) >= std::max(std::fabs(n.x()), std::fabs(n.z()))) {
+      tex = kPlanks;  // a floor's top (or a threshold between rooms)
+      for (const Room& r : scene.rooms) {
+        float x0 = r.footprint[0].x(), x1 = x0, z0 = r.footprint[0].y(), z1 = z0;
+        for (const Vec2f& q : r.footprint) {
+          x0 = std::min(x0, q.x());
+          x1 = std::max(x1, q.x());
+          z0 = std::min(z0, q.y());
+          z1 = std::max(z1, q.y());
+        }
+        if (centre.x() >= x0 && centre.x() <= x1 && centre.z() >= z0 && centre.z() <= z1) {
+          tex = floor_texture(r.type);
+          break;
+        }
+      }
+    } else if (n.y() < 0.f && std::fabs(n.y()) >= std::max(std::fabs(n.x()), std::fabs(n.z()))) {
+      tex = kCeilingPlaster;
+    }
+    scene.triangle_texture[t] = tex;
+  }
+  // Only the textures in use stay (a house without a garage has no concrete), renumbered in order.
+  std::vector<int32_t> renumber(scene.textures.size(), -1);
+  for (int32_t tex : scene.triangle_texture)
+    if (tex >= 0) renumber[static_cast<size_t>(tex)] = 0;
+  std::vector<Texture> kept;
+  for (size_t k = 0; k < scene.textures.size(); ++k)
+    if (renumber[k] == 0) {
+      renumber[k] = static_cast<int32_t>(kept.size());
+      kept.push_back(std::move(scene.textures[k]));
+    }
+  scene.textures = std::move(kept);
+  for (int32_t& tex : scene.triangle_texture)
+    if (tex >= 0) tex = renumber[static_cast<size_t>(tex)];
+}
+
+}  // namespace beyond::procgen
