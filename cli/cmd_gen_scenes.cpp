@@ -202,8 +202,9 @@ BEYOND_COMMAND(gen_scenes, "gen-scenes",
                                 "--layout open, 0 with classic)");
                  sub.add_flag(
                      "--textures", o->textures,
-                     "Textured floors (planks, tiles or concrete by room type), walls and "
-                     "ceilings (plaster), embedded in the glb; the RGB sensor samples them");
+                     "Textured floors (planks, tiles or concrete by room type), walls (plaster, "
+                     "paint or wallpaper, per room) and ceilings, embedded in the glb; the RGB "
+                     "sensor samples them");
                  sub.add_option("--furniture", o->furniture,
                                 "Sweet Home 3D catalogue (.sh3f) or folder of them; repeatable. "
                                 "Goal-class objects and distractors of kinds they have become real "

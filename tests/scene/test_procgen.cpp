@@ -586,14 +586,13 @@ TEST(Procgen, TexturedHousesTextureTheirStructureByRoomAndKeepTheirGeometry) {
     EXPECT_EQ(t.triangle_object, plain.triangle_object);
     EXPECT_EQ(t.colors, plain.colors);
     EXPECT_TRUE(plain.textures.empty());
-    // Those in use: planks, tiles, wall and ceiling plaster, and concrete where there is a garage.
     bool garage = false;
     for (const auto& r : t.rooms) garage = garage || r.type == "garage";
-    ASSERT_EQ(t.textures.size(), garage ? 5u : 4u);
-    std::map<std::string, int32_t> index;
-    for (size_t k = 0; k < t.textures.size(); ++k)
-      index[t.textures[k].name] = static_cast<int32_t>(k);
-    std::map<std::string, std::set<int32_t>> floor_textures;  // room type -> floor textures seen
+    auto name_of = [&](int32_t tex) { return t.textures.at(static_cast<size_t>(tex)).name; };
+    auto starts = [](const std::string& x, const char* prefix) { return x.rfind(prefix, 0) == 0; };
+    // Room type -> the floor textures seen; room id -> the wall textures facing into it.
+    std::map<std::string, std::set<std::string>> floors;
+    std::map<int, std::set<std::string>> walls;
     for (size_t k = 0; k < t.triangles.size(); ++k) {
       const int32_t tex = t.triangle_texture[k];
       if (t.triangle_object[k] != 0) {
@@ -606,31 +605,43 @@ TEST(Procgen, TexturedHousesTextureTheirStructureByRoomAndKeepTheirGeometry) {
       const Vec3f& c = t.positions[static_cast<size_t>(t.triangles[k][2])];
       const Vec3f n = (b - a).cross(c - a).normalized();
       const Vec3f centre = (a + b + c) / 3.f;
-      if (n.y() > 0.9f && std::fabs(centre.y()) < 1e-3f) {
+      auto room_at = [&](const Vec3f& p) -> const Room* {
         for (const auto& r : t.rooms) {
           const Rect q = rect_of(r);
-          if (centre.x() > q.x0 && centre.x() < q.x1 && centre.z() > q.z0 && centre.z() < q.z1)
-            floor_textures[r.type].insert(tex);
+          if (p.x() > q.x0 && p.x() < q.x1 && p.z() > q.z0 && p.z() < q.z1) return &r;
         }
+        return nullptr;
+      };
+      if (n.y() > 0.9f && std::fabs(centre.y()) < 1e-3f) {
+        if (const Room* r = room_at(centre)) floors[r->type].insert(name_of(tex));
       } else if (n.y() < -0.9f) {
-        EXPECT_EQ(tex, index.at("ceiling_plaster"));
+        EXPECT_EQ(name_of(tex), "ceiling_plaster");
       } else if (std::fabs(n.y()) < 0.1f) {
-        EXPECT_EQ(tex, index.at("wall_plaster"));
+        EXPECT_TRUE(starts(name_of(tex), "wall_")) << name_of(tex);
+        // The room just in front of the face (5 cm: end caps hidden in a wall junction are still
+        // on their own room's side of it).
+        if (const Room* r = room_at(centre + 0.05f * n)) walls[r->id].insert(name_of(tex));
       }
     }
-    const std::set<int32_t> tiles{index.at("floor_tiles")}, planks{index.at("floor_planks")};
-    EXPECT_EQ(floor_textures["bathroom"], tiles);
-    EXPECT_EQ(floor_textures["kitchen"], tiles);
-    EXPECT_EQ(floor_textures["bedroom"], planks);
-    EXPECT_EQ(floor_textures["living room"], planks);
-    for (const char* type : {"laundry", "entryway", "pantry"}) {
-      if (floor_textures.count(type)) {
-        EXPECT_EQ(floor_textures[type], tiles) << type;
-      }
+    for (const char* type : {"bathroom", "kitchen", "laundry", "entryway", "pantry"})
+      for (const std::string& f : floors[type]) EXPECT_TRUE(starts(f, "floor_tiles")) << type;
+    for (const char* type : {"bedroom", "living room", "office"})
+      for (const std::string& f : floors[type]) EXPECT_TRUE(starts(f, "floor_planks")) << type;
+    for (const std::string& f : floors["garage"]) EXPECT_EQ(f, "floor_concrete");
+    EXPECT_FALSE(floors["bathroom"].empty());
+    EXPECT_FALSE(floors["bedroom"].empty());
+    EXPECT_EQ(garage, !floors["garage"].empty());
+    // One finish per room, and variety between rooms.
+    std::set<std::string> finishes;
+    for (const auto& [room, names] : walls) {
+      EXPECT_EQ(names.size(), 1u) << "room " << room;
+      finishes.insert(names.begin(), names.end());
     }
-    if (garage) {
-      EXPECT_EQ(floor_textures["garage"], std::set<int32_t>{index.at("floor_concrete")});
-    }
+    EXPECT_GE(finishes.size(), 2u);
+    // Only the textures in use are kept.
+    std::set<int32_t> used(t.triangle_texture.begin(), t.triangle_texture.end());
+    used.erase(-1);
+    EXPECT_EQ(used.size(), t.textures.size());
   }
   // Drawn from the seed: the same house twice is the same, another house has other images.
   const Scene a = generate_house("h", demo_seed(0), textured);

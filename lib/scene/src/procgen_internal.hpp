@@ -124,7 +124,9 @@ void build_structure(const Plan& plan, const HouseSettings& s, Rng& rng, Scene& 
 
 /// HouseSettings::textures: the structure's textures (drawn from derive_seed(seed, "textures")),
 /// texture coordinates for every vertex (world metres on its face's plane) and a texture for
-/// every structure triangle by the way it faces (floor: by its room's type; walls; ceilings).
+/// every structure triangle by the way it faces: a floor its room's floor finish, a wall the wall
+/// finish of the room it faces, a ceiling plaster (each room's finish drawn from
+/// derive_seed(seed, "room finish") and its id).
 void texture_structure(uint64_t seed, Scene& scene);
 
 // ---- furniture -------------------------------------------------------------------------------

@@ -1,5 +1,6 @@
-// Textures for the generated houses' structure (issue 11): floors by room type (wooden planks,
-// ceramic tiles, concrete), walls and ceilings in plaster, each image drawn for the house from its
+// Textures for the generated houses' structure (issue 11): floors by room type (two kinds of
+// wooden planks, small or large ceramic tiles, concrete), walls in plaster, paint or striped
+// wallpaper, chosen per room, and ceilings in plaster; each image is drawn for the house from its
 // own random stream. The images are luminance patterns around white; the structure's vertex
 // colours (a colour per room and surface) tint them, so two rooms with the same floor texture
 // still differ. One image covers 1 m x 1 m and repeats: texture coordinates are world metres on
@@ -61,7 +62,7 @@ void add_grain(Rng& rng, std::vector<float>& v, float amplitude) {
   for (float& e : v) e += frange(rng, -amplitude, amplitude);
 }
 
-Texture planks(Rng& rng) {
+Texture planks(Rng& rng, const char* name) {
   // Planks along x, 8 texels (0.125 m) wide, each with a brightness and a dark seam.
   std::vector<float> v = value_noise(rng, 4, 4, 6.f);
   const std::vector<float> grain = value_noise(rng, 4, 32, 10.f);  // streaks along the planks
@@ -78,12 +79,11 @@ Texture planks(Rng& rng) {
       }
   }
   add_grain(rng, v, 6.f);
-  return grey_texture("floor_planks", v, Vec3f(1.f, 0.93f, 0.85f));
+  return grey_texture(name, v, Vec3f(1.f, 0.93f, 0.85f));
 }
 
-Texture tiles(Rng& rng) {
-  // Square tiles of 16 or 32 texels (0.25 or 0.5 m) with grout lines.
-  const int size = rng.bernoulli(0.5) ? 16 : 32;
+Texture tiles(Rng& rng, int size, const char* name) {
+  // Square tiles of `size` texels (16: 0.25 m, 32: 0.5 m) with grout lines.
   std::vector<float> v = value_noise(rng, 4, 4, 4.f);
   std::vector<float> shade(static_cast<size_t>((kSize / size) * (kSize / size)));
   for (float& e : shade) e = frange(rng, 220.f, 245.f);
@@ -94,7 +94,7 @@ Texture tiles(Rng& rng) {
       v[static_cast<size_t>(y) * kSize + static_cast<size_t>(x)] += grout ? 150.f : shade[cell];
     }
   add_grain(rng, v, 4.f);
-  return grey_texture("floor_tiles", v, Vec3f(1.f, 1.f, 1.f));
+  return grey_texture(name, v, Vec3f(1.f, 1.f, 1.f));
 }
 
 Texture concrete(Rng& rng) {
@@ -111,14 +111,73 @@ Texture plaster(Rng& rng, const char* name) {
   return grey_texture(name, v, Vec3f(1.f, 0.99f, 0.97f));
 }
 
-enum Tex : int32_t { kPlanks, kTiles, kConcrete, kWallPlaster, kCeilingPlaster };
+Texture wallpaper(Rng& rng) {
+  // Vertical stripes 4 texels (6 cm) wide, alternating two shades, on plaster.
+  std::vector<float> v = value_noise(rng, 8, 8, 5.f);
+  const float a = frange(rng, 225.f, 245.f), b = a - frange(rng, 10.f, 25.f);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x)
+      v[static_cast<size_t>(y) * kSize + static_cast<size_t>(x)] += (x / 4) % 2 ? b : a;
+  add_grain(rng, v, 3.f);
+  return grey_texture("wall_stripes", v, Vec3f(1.f, 0.98f, 0.95f));
+}
 
-int32_t floor_texture(const std::string& room_type) {
-  if (room_type == "kitchen" || room_type == "bathroom" || room_type == "laundry" ||
-      room_type == "entryway" || room_type == "pantry")
-    return kTiles;
-  if (room_type == "garage") return kConcrete;
-  return kPlanks;
+Texture paint(Rng& rng) {
+  // Smooth paint: faint, fine noise.
+  std::vector<float> v = value_noise(rng, 16, 16, 4.f);
+  for (float& e : v) e += 242.f;
+  add_grain(rng, v, 2.f);
+  return grey_texture("wall_paint", v, Vec3f(1.f, 1.f, 1.f));
+}
+
+enum Tex : int32_t {
+  kPlanksA,
+  kPlanksB,
+  kTilesSmall,
+  kTilesLarge,
+  kConcrete,
+  kWallPlaster,
+  kWallStripes,
+  kWallPaint,
+  kCeilingPlaster
+};
+
+/// Each room's floor and wall finish, drawn from a stream of its own (seed, room id).
+struct RoomFinish {
+  int32_t floor = kPlanksA, wall = kWallPlaster;
+};
+
+RoomFinish room_finish(uint64_t seed, const Room& room) {
+  Rng rng(derive_seed(derive_seed(seed, "room finish"), static_cast<uint64_t>(room.id)));
+  const std::string& t = room.type;
+  RoomFinish f;
+  const bool wet = t == "kitchen" || t == "bathroom" || t == "laundry" || t == "pantry";
+  if (wet || t == "entryway")
+    f.floor = rng.bernoulli(0.5) ? kTilesSmall : kTilesLarge;
+  else if (t == "garage")
+    f.floor = kConcrete;
+  else
+    f.floor = rng.bernoulli(0.5) ? kPlanksA : kPlanksB;
+  // Wet rooms and garages are plastered or painted; the others may also have wallpaper.
+  const int kinds = wet || t == "garage" ? 2 : 3;
+  const int pick = static_cast<int>(rng.below(static_cast<uint64_t>(kinds)));
+  f.wall = pick == 0 ? kWallPlaster : pick == 1 ? kWallPaint : kWallStripes;
+  return f;
+}
+
+/// The room whose footprint holds (x, z), or nullptr.
+const Room* room_at(const Scene& scene, float x, float z) {
+  for (const Room& r : scene.rooms) {
+    float x0 = r.footprint[0].x(), x1 = x0, z0 = r.footprint[0].y(), z1 = z0;
+    for (const Vec2f& q : r.footprint) {
+      x0 = std::min(x0, q.x());
+      x1 = std::max(x1, q.x());
+      z0 = std::min(z0, q.y());
+      z1 = std::max(z1, q.y());
+    }
+    if (x >= x0 && x <= x1 && z >= z0 && z <= z1) return &r;
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -126,11 +185,22 @@ int32_t floor_texture(const std::string& room_type) {
 void texture_structure(uint64_t seed, Scene& scene) {
   Rng rng(derive_seed(seed, "textures"));
   scene.textures.clear();
-  scene.textures.push_back(planks(rng));
-  scene.textures.push_back(tiles(rng));
+  // In the order of Tex.
+  scene.textures.push_back(planks(rng, "floor_planks_a"));
+  scene.textures.push_back(planks(rng, "floor_planks_b"));
+  scene.textures.push_back(tiles(rng, 16, "floor_tiles_small"));
+  scene.textures.push_back(tiles(rng, 32, "floor_tiles_large"));
   scene.textures.push_back(concrete(rng));
   scene.textures.push_back(plaster(rng, "wall_plaster"));
+  scene.textures.push_back(wallpaper(rng));
+  scene.textures.push_back(paint(rng));
   scene.textures.push_back(plaster(rng, "ceiling_plaster"));
+  std::vector<RoomFinish> finish;
+  for (const Room& r : scene.rooms) finish.push_back(room_finish(seed, r));
+  auto finish_at = [&](float x, float z) -> const RoomFinish* {
+    const Room* r = room_at(scene, x, z);
+    return r ? &finish[static_cast<size_t>(r - scene.rooms.data())] : nullptr;
+  };
 
   // Texture coordinates: world metres on the plane each vertex's face lies in (boxes have a
   // vertex per face, so every vertex has its face's normal).
@@ -158,24 +228,19 @@ void texture_structure(uint64_t seed, Scene& scene) {
     const Vec3f& c = scene.positions[static_cast<size_t>(tri[2])];
     const Vec3f n = (b - a).cross(c - a);
     const Vec3f centre = (a + b + c) / 3.f;
+    const float ny = std::fabs(n.y()), nh = std::max(std::fabs(n.x()), std::fabs(n.z()));
     int32_t tex = kWallPlaster;
-    if (n.y() > 0.f && std::fabs(n.y()) >= std::max(std::fabs(n.x()), std::fabs(n.z()))) {
-      tex = kPlanks;  // a floor's top (or a threshold between rooms)
-      for (const Room& r : scene.rooms) {
-        float x0 = r.footprint[0].x(), x1 = x0, z0 = r.footprint[0].y(), z1 = z0;
-        for (const Vec2f& q : r.footprint) {
-          x0 = std::min(x0, q.x());
-          x1 = std::max(x1, q.x());
-          z0 = std::min(z0, q.y());
-          z1 = std::max(z1, q.y());
-        }
-        if (centre.x() >= x0 && centre.x() <= x1 && centre.z() >= z0 && centre.z() <= z1) {
-          tex = floor_texture(r.type);
-          break;
-        }
-      }
-    } else if (n.y() < 0.f && std::fabs(n.y()) >= std::max(std::fabs(n.x()), std::fabs(n.z()))) {
+    if (n.y() > 0.f && ny >= nh) {
+      // A floor's top (or a threshold between rooms): its room's floor.
+      const RoomFinish* f = finish_at(centre.x(), centre.z());
+      tex = f ? f->floor : kPlanksA;
+    } else if (n.y() < 0.f && ny >= nh) {
       tex = kCeilingPlaster;
+    } else {
+      // A wall face belongs to the room it faces: just in front of it.
+      const Vec3f out = n / std::max(1e-12f, n.norm());
+      const RoomFinish* f = finish_at(centre.x() + 0.05f * out.x(), centre.z() + 0.05f * out.z());
+      tex = f ? f->wall : kWallPlaster;
     }
     scene.triangle_texture[t] = tex;
   }

@@ -45,10 +45,11 @@ struct HouseSettings {
   /// through door centres, furniture left out; points on a 0.6 m grid), or no further door helps;
   /// gaps of up to 1 m between facing walls are closed first. 0: off.
   float max_detour = 0.f;
-  /// Textured structure: floors in wooden planks, ceramic tiles (kitchens, bathrooms, laundries,
-  /// entryways, pantries) or concrete (garages), walls and ceilings in plaster; the images (64 x 64
-  /// texels a metre, repeated) are drawn for the house from its seed, and the vertex colours tint
-  /// them. Furniture keeps its colours. Off: no textures (RGB from the vertex colours alone).
+  /// Textured structure: floors in wooden planks (two kinds), ceramic tiles (two sizes; kitchens,
+  /// bathrooms, laundries, entryways, pantries) or concrete (garages), walls in plaster, paint or
+  /// striped wallpaper, each room's finish drawn from the seed and its id, ceilings in plaster; the
+  /// images (64 x 64 texels a metre, repeated) are drawn for the house from its seed, and the
+  /// vertex colours tint them. Furniture keeps its colours. Off: no textures.
   bool textures = false;
 };
 
