@@ -135,22 +135,8 @@ SceneAppearance::SceneAppearance(const Scene& scene)
         throw InputError(scene.id, "triangle " + std::to_string(t), "vertex index out of range");
 
   if (!scene.triangle_texture.empty()) {
-    if (scene.triangle_texture.size() != triangles_.size())
-      throw InputError(scene.id, "triangle_texture", "size differs from the triangle count");
-    if (scene.uvs.size() != nv)
-      throw InputError(scene.id, "uvs", "textured triangles need texture coordinates");
-    for (size_t i = 0; i < scene.textures.size(); ++i) {
-      const Texture& x = scene.textures[i];
-      if (x.width <= 0 || x.height <= 0 ||
-          x.rgb.size() != static_cast<size_t>(x.width) * static_cast<size_t>(x.height) * 3)
-        throw InputError(scene.id, "textures[" + std::to_string(i) + "]",
-                         "size does not match its width and height");
-    }
+    scene.validate_textures(scene.id);
     textures_ = scene.textures;
-    for (size_t t = 0; t < scene.triangle_texture.size(); ++t)
-      if (scene.triangle_texture[t] < -1 ||
-          scene.triangle_texture[t] >= static_cast<int32_t>(textures_.size()))
-        throw InputError(scene.id, "triangle " + std::to_string(t), "texture index out of range");
     uvs_ = scene.uvs;
     tri_texture_ = scene.triangle_texture;
   }

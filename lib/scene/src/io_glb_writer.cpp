@@ -125,6 +125,59 @@ class GltfBuilder {
   json views_ = json::array();
 };
 
+/// The scene's textures as glTF images (PNG in the BIN chunk), textures and materials (material k
+/// shows texture k), with one sampler: nearest texels, repeated, as the renderer samples them.
+void add_textures(const Scene& scene, GltfBuilder& b, json& doc) {
+  json materials = json::array(), textures = json::array(), images = json::array();
+  for (size_t k = 0; k < scene.textures.size(); ++k) {
+    const Texture& x = scene.textures[k];
+    cv::Mat bgr(x.height, x.width, CV_8UC3);
+    for (int y = 0; y < x.height; ++y)
+      for (int c = 0; c < x.width; ++c) {
+        const uint8_t* p = &x.rgb[3 * (static_cast<size_t>(y) * static_cast<size_t>(x.width) +
+                                       static_cast<size_t>(c))];
+        bgr.at<cv::Vec3b>(y, c) = cv::Vec3b(p[2], p[1], p[0]);
+      }
+    std::vector<uint8_t> png;
+    if (!cv::imencode(".png", bgr, png))
+      throw Error("cannot save scene '" + scene.id + "': texture " + std::to_string(k) +
+                  " cannot be encoded");
+    images.push_back({{"bufferView", b.add_image(png)}, {"mimeType", "image/png"}});
+    textures.push_back({{"sampler", 0}, {"source", k}});
+    materials.push_back(
+        {{"name", x.name},
+         {"pbrMetallicRoughness",
+          {{"baseColorTexture", {{"index", k}}}, {"metallicFactor", 0}, {"roughnessFactor", 1}}}});
+  }
+  doc["samplers"] = json::array(
+      {json{{"magFilter", 9728}, {"minFilter", 9728}, {"wrapS", 10497}, {"wrapT", 10497}}});
+  doc["materials"] = materials;
+  doc["textures"] = textures;
+  doc["images"] = images;
+}
+
+/// The GLB file: header, the JSON chunk (padded with spaces) and the BIN chunk (padded with 0).
+std::string glb_container(const json& doc, std::string bin_chunk, const std::string& scene_id) {
+  std::string json_chunk = doc.dump(-1, ' ', false, json::error_handler_t::strict);
+  while (json_chunk.size() % 4) json_chunk.push_back(' ');
+  while (bin_chunk.size() % 4) bin_chunk.push_back('\0');
+
+  const size_t total = 12 + 8 + json_chunk.size() + 8 + bin_chunk.size();
+  if (total > 0xffffffffu) throw Error("cannot save scene '" + scene_id + "': over 4 GiB");
+  std::string out;
+  out.reserve(total);
+  put_u32(out, kGlbMagic);
+  put_u32(out, 2);
+  put_u32(out, static_cast<uint32_t>(total));
+  put_u32(out, static_cast<uint32_t>(json_chunk.size()));
+  put_u32(out, kChunkJson);
+  out += json_chunk;
+  put_u32(out, static_cast<uint32_t>(bin_chunk.size()));
+  put_u32(out, kChunkBin);
+  out += bin_chunk;
+  return out;
+}
+
 }  // namespace
 
 std::string encode_glb(const Scene& scene, std::vector<MeshObject>* mesh_objects) {
@@ -194,41 +247,9 @@ std::string encode_glb(const Scene& scene, std::vector<MeshObject>* mesh_objects
     nodes.push_back({{"name", name}, {"mesh", meshes.size() - 1}});
   }
 
-  json materials = json::array(), textures = json::array(), images = json::array();
-  if (textured) {
-    for (size_t k = 0; k < scene.textures.size(); ++k) {
-      const Texture& x = scene.textures[k];
-      cv::Mat bgr(x.height, x.width, CV_8UC3);
-      for (int y = 0; y < x.height; ++y)
-        for (int c = 0; c < x.width; ++c) {
-          const uint8_t* p = &x.rgb[3 * (static_cast<size_t>(y) * static_cast<size_t>(x.width) +
-                                         static_cast<size_t>(c))];
-          bgr.at<cv::Vec3b>(y, c) = cv::Vec3b(p[2], p[1], p[0]);
-        }
-      std::vector<uint8_t> png;
-      if (!cv::imencode(".png", bgr, png))
-        throw Error("cannot save scene '" + scene.id + "': texture " + std::to_string(k) +
-                    " cannot be encoded");
-      images.push_back({{"bufferView", b.add_image(png)}, {"mimeType", "image/png"}});
-      textures.push_back({{"sampler", 0}, {"source", k}});
-      materials.push_back({{"name", x.name},
-                           {"pbrMetallicRoughness",
-                            {{"baseColorTexture", {{"index", k}}},
-                             {"metallicFactor", 0},
-                             {"roughnessFactor", 1}}}});
-    }
-  }
-
   json doc;
   doc["asset"] = {{"version", "2.0"}, {"generator", "beyond"}};
-  if (textured) {
-    // Nearest texels, repeated, as the renderer samples them.
-    doc["samplers"] = json::array(
-        {json{{"magFilter", 9728}, {"minFilter", 9728}, {"wrapS", 10497}, {"wrapT", 10497}}});
-    doc["materials"] = materials;
-    doc["textures"] = textures;
-    doc["images"] = images;
-  }
+  if (textured) add_textures(scene, b, doc);
   doc["scene"] = 0;
   doc["scenes"] = json::array({json{{"nodes", scene_nodes}}});
   doc["nodes"] = nodes;
@@ -237,25 +258,7 @@ std::string encode_glb(const Scene& scene, std::vector<MeshObject>* mesh_objects
   doc["bufferViews"] = b.views();
   doc["buffers"] = json::array({json{{"byteLength", b.bin().size()}}});
 
-  std::string json_chunk = doc.dump(-1, ' ', false, json::error_handler_t::strict);
-  while (json_chunk.size() % 4) json_chunk.push_back(' ');
-  std::string bin_chunk = b.bin();
-  while (bin_chunk.size() % 4) bin_chunk.push_back('\0');
-
-  const size_t total = 12 + 8 + json_chunk.size() + 8 + bin_chunk.size();
-  if (total > 0xffffffffu) throw Error("cannot save scene '" + scene.id + "': over 4 GiB");
-  std::string out;
-  out.reserve(total);
-  put_u32(out, kGlbMagic);
-  put_u32(out, 2);
-  put_u32(out, static_cast<uint32_t>(total));
-  put_u32(out, static_cast<uint32_t>(json_chunk.size()));
-  put_u32(out, kChunkJson);
-  out += json_chunk;
-  put_u32(out, static_cast<uint32_t>(bin_chunk.size()));
-  put_u32(out, kChunkBin);
-  out += bin_chunk;
-  return out;
+  return glb_container(doc, b.bin(), scene.id);
 }
 
 }  // namespace io_detail

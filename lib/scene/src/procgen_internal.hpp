@@ -9,6 +9,7 @@
 #include <beyond/scene/procgen.hpp>
 #include <beyond/scene/scene.hpp>
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -59,6 +60,24 @@ struct PlanDoor {
   float center = 0.f;   ///< centre along the line, metres
   float width = 0.f;    ///< clear opening, metres
 };
+
+/// Public rooms: those whose doors may be wide and that open plans join.
+bool public_room_type(const std::string& type);
+/// How far a door's opening stays from the ends of its wall (clear of the perpendicular walls).
+inline float door_jamb(const HouseSettings& s) {
+  return 0.5f * s.wall_thickness + 0.1f;
+}
+/// A door between rooms a and b on their shared boundary `sh`, centred at `center` (metres).
+inline PlanDoor plan_door(int a, int b, const Shared& sh, float center, float width) {
+  PlanDoor d;
+  d.a = std::min(a, b);
+  d.b = std::max(a, b);
+  d.along_x = sh.along_x;
+  d.line = sh.line;
+  d.center = center;
+  d.width = width;
+  return d;
+}
 
 struct Plan {
   std::vector<PlanRoom> rooms;

@@ -56,8 +56,7 @@ std::vector<std::vector<int>> doors_of_rooms(const Plan& plan) {
 /// clear of the doors already on that wall; false when it does not fit.
 bool add_door_near(const HouseSettings& s, Plan& plan, int a, int b, const Shared& sh, float at,
                    float w) {
-  const float jamb = 0.5f * s.wall_thickness + 0.1f;
-  const float lo = dm(sh.lo) + jamb + 0.5f * w, hi = dm(sh.hi) - jamb - 0.5f * w;
+  const float lo = dm(sh.lo) + door_jamb(s) + 0.5f * w, hi = dm(sh.hi) - door_jamb(s) - 0.5f * w;
   if (hi < lo) return false;
   float c = std::max(lo, std::min(hi, at));
   c = std::round(c * 100.f) * 0.01f;  // 1 cm, as the tree's doors
@@ -66,20 +65,8 @@ bool add_door_near(const HouseSettings& s, Plan& plan, int a, int b, const Share
     if (d.along_x == sh.along_x && d.line == sh.line &&
         std::fabs(d.center - c) < 0.5f * (d.width + w) + 0.3f)
       return false;
-  PlanDoor d;
-  d.a = std::min(a, b);
-  d.b = std::max(a, b);
-  d.along_x = sh.along_x;
-  d.line = sh.line;
-  d.center = c;
-  d.width = w;
-  plan.doors.push_back(d);
+  plan.doors.push_back(plan_door(a, b, sh, c, w));
   return true;
-}
-
-bool public_type(const std::string& t) {
-  return t == "living room" || t == "dining room" || t == "kitchen" || t == "entryway" ||
-         t == "hallway";
 }
 
 bool interiors_overlap(const IRect& a, const IRect& b) {
@@ -137,7 +124,6 @@ int close_plan_gaps(Plan& plan, int max_gap_dm) {
 }
 
 void open_public_rooms(Rng& rng, const HouseSettings& s, Plan& plan) {
-  const float jamb = 0.5f * s.wall_thickness + 0.1f;
   for (size_t i = 0; i < plan.rooms.size(); ++i)
     for (size_t j = i + 1; j < plan.rooms.size(); ++j) {
       const double p = opening_probability(plan.rooms[i].type, plan.rooms[j].type);
@@ -145,7 +131,7 @@ void open_public_rooms(Rng& rng, const HouseSettings& s, Plan& plan) {
       if (p <= 0.0 || !shared_edge(plan.rooms[i].r, plan.rooms[j].r, &sh)) continue;
       if (!rng.bernoulli(p)) continue;
       // As wide as the wall allows, 0.3 m of wall left at each end, up to open_width.
-      const float span = dm(sh.hi) - dm(sh.lo) - 2.f * (jamb + 0.3f);
+      const float span = dm(sh.hi) - dm(sh.lo) - 2.f * (door_jamb(s) + 0.3f);
       const float w = std::min(s.open_width, std::floor(span * 10.f) * 0.1f);
       if (w < s.wide_door_width) continue;
       // The opening replaces the doors the two rooms had between them (on a copy: should it not
@@ -218,6 +204,17 @@ std::vector<float> door_distances(const Plan& plan, const std::vector<std::vecto
   return dist;
 }
 
+/// The walk to q in room `to`, given door_distances from the start: through the nearest of the
+/// room's doors (infinity when none is reached).
+float walk_to(const Plan& plan, const std::vector<std::vector<int>>& by_room,
+              const std::vector<float>& dist, int to, P2 q) {
+  float walk = std::numeric_limits<float>::infinity();
+  for (int k : by_room[static_cast<size_t>(to)])
+    walk = std::min(walk, dist[static_cast<size_t>(k)] +
+                              dist2d(door_centre(plan.doors[static_cast<size_t>(k)]), q));
+  return walk;
+}
+
 struct WorstPair {
   float ratio = 1.f;
   PlanPoint from, to;
@@ -239,11 +236,7 @@ WorstPair worst_pair(const Plan& plan, const std::vector<PlanPoint>& pts,
       const float e = dist2d(a.p, b.p);
       if (e < 1.f || e > 5.f) continue;
       if (dist.empty()) dist = door_distances(plan, by_room, a.room, a.p);
-      float walk = std::numeric_limits<float>::infinity();
-      for (int k : by_room[static_cast<size_t>(b.room)])
-        walk = std::min(walk, dist[static_cast<size_t>(k)] +
-                                  dist2d(door_centre(plan.doors[static_cast<size_t>(k)]), b.p));
-      const float r = walk / e;
+      const float r = walk_to(plan, by_room, dist, b.room, b.p) / e;
       if (r > w.ratio) w = {r, a, b};
     }
   }
@@ -272,8 +265,12 @@ int add_detour_doors(const HouseSettings& s, Plan& plan) {
     if (w.ratio <= s.max_detour) break;
     // Candidate doors: on each wall the straight line between the two points crosses, where it
     // crosses; the one that shortens this pair's walk most is added.
-    std::vector<std::pair<int, int>> crossings;  // consecutive rooms along the line
-    std::vector<float> where;
+    struct Crossing {
+      int a, b;  ///< consecutive rooms along the line
+      Shared sh;
+      float at;  ///< where along their wall, metres
+    };
+    std::vector<Crossing> crossings;
     int last = w.from.room;
     for (int k = 1; k <= 200; ++k) {
       const float t = static_cast<float>(k) / 200.f;
@@ -284,31 +281,23 @@ int add_detour_doors(const HouseSettings& s, Plan& plan) {
       Shared sh;
       if (last >= 0 && shared_edge(plan.rooms[static_cast<size_t>(last)].r,
                                    plan.rooms[static_cast<size_t>(r)].r, &sh)) {
-        crossings.push_back({last, r});
-        where.push_back(sh.along_x ? q.x : q.z);
+        crossings.push_back({last, r, sh, sh.along_x ? q.x : q.z});
       }
       last = r;
     }
     float best_walk = w.ratio * dist2d(w.from.p, w.to.p);
     Plan best;
     bool found = false;
-    for (size_t c = 0; c < crossings.size(); ++c) {
-      const auto [ra, rb] = crossings[c];
-      Shared sh;
-      shared_edge(plan.rooms[static_cast<size_t>(ra)].r, plan.rooms[static_cast<size_t>(rb)].r,
-                  &sh);
-      const bool wide = public_type(plan.rooms[static_cast<size_t>(ra)].type) &&
-                        public_type(plan.rooms[static_cast<size_t>(rb)].type) &&
-                        dm(sh.hi) - dm(sh.lo) >= s.wide_door_width + 0.6f;
+    for (const Crossing& c : crossings) {
+      const bool wide = public_room_type(plan.rooms[static_cast<size_t>(c.a)].type) &&
+                        public_room_type(plan.rooms[static_cast<size_t>(c.b)].type) &&
+                        dm(c.sh.hi) - dm(c.sh.lo) >= s.wide_door_width + 0.6f;
       Plan trial = plan;
-      if (!add_door_near(s, trial, ra, rb, sh, where[c], wide ? s.wide_door_width : s.door_width))
+      if (!add_door_near(s, trial, c.a, c.b, c.sh, c.at, wide ? s.wide_door_width : s.door_width))
         continue;
       const auto by_room = doors_of_rooms(trial);
       const std::vector<float> dist = door_distances(trial, by_room, w.from.room, w.from.p);
-      float walk = std::numeric_limits<float>::infinity();
-      for (int k : by_room[static_cast<size_t>(w.to.room)])
-        walk = std::min(walk, dist[static_cast<size_t>(k)] +
-                                  dist2d(door_centre(trial.doors[static_cast<size_t>(k)]), w.to.p));
+      const float walk = walk_to(trial, by_room, dist, w.to.room, w.to.p);
       if (walk < best_walk - 1e-3f) {
         best_walk = walk;
         best = std::move(trial);

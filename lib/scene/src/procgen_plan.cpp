@@ -46,6 +46,11 @@ bool shared_edge(const IRect& a, const IRect& b, Shared* out) {
   return false;
 }
 
+bool public_room_type(const std::string& t) {
+  return t == "living room" || t == "dining room" || t == "kitchen" || t == "entryway" ||
+         t == "hallway";
+}
+
 float Plan::area_m2() const {
   long sum = 0;
   for (const auto& r : rooms) sum += r.r.area();
@@ -493,19 +498,13 @@ void stretch(std::vector<Recipe>& v, int gap) {
   }
 }
 
-bool wide_type(const std::string& t) {
-  return t == "living room" || t == "dining room" || t == "kitchen" || t == "entryway" ||
-         t == "hallway";
-}
-
 /// Places a door on the boundary shared by rooms a and b; false when it is too short.
 bool add_door(Rng& rng, const HouseSettings& s, const Plan& plan, int a, int b, bool wide,
               std::vector<PlanDoor>& doors) {
   Shared sh;
   if (!shared_edge(plan.rooms[static_cast<size_t>(a)].r, plan.rooms[static_cast<size_t>(b)].r, &sh))
     return false;
-  const float jamb = 0.5f * s.wall_thickness + 0.1f;  // clear of the perpendicular walls
-  const float lo = dm(sh.lo) + jamb, hi = dm(sh.hi) - jamb;
+  const float lo = dm(sh.lo) + door_jamb(s), hi = dm(sh.hi) - door_jamb(s);
   float w = s.door_width;
   if (wide && hi - lo >= s.wide_door_width + 0.4f) w = s.wide_door_width;
   if (hi - lo < w) return false;
@@ -524,14 +523,7 @@ bool add_door(Rng& rng, const HouseSettings& s, const Plan& plan, int a, int b, 
   // Snap to 1 cm so that the numbers written out stay short and exact.
   c = static_cast<float>(static_cast<int>(c * 100.f + (c >= 0 ? 0.5f : -0.5f))) * 0.01f;
   if (c < c_lo - 1e-4f || c > c_hi + 1e-4f) c = std::max(c_lo, std::min(c_hi, c));
-  PlanDoor d;
-  d.a = std::min(a, b);
-  d.b = std::max(a, b);
-  d.along_x = sh.along_x;
-  d.line = sh.line;
-  d.center = c;
-  d.width = w;
-  doors.push_back(d);
+  doors.push_back(plan_door(a, b, sh, c, w));
   return true;
 }
 
@@ -732,7 +724,7 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan) {
   // Doors: the tree first, then extra doors between public rooms.
   for (size_t i = 1; i < plan.rooms.size(); ++i) {
     const PlanRoom& pr = plan.rooms[i];
-    const bool wide = pr.wide && wide_type(plan.rooms[static_cast<size_t>(pr.parent)].type);
+    const bool wide = pr.wide && public_room_type(plan.rooms[static_cast<size_t>(pr.parent)].type);
     if (!add_door(rng, s, plan, static_cast<int>(i), pr.parent, wide, plan.doors)) return false;
   }
   for (size_t i = 0; i < plan.rooms.size(); ++i)

@@ -166,7 +166,7 @@ RoomFinish room_finish(uint64_t seed, const Room& room) {
 }
 
 /// The room whose footprint holds (x, z), or nullptr.
-const Room* room_at(const Scene& scene, float x, float z) {
+const Room* room_holding(const Scene& scene, float x, float z) {
   for (const Room& r : scene.rooms) {
     float x0 = r.footprint[0].x(), x1 = x0, z0 = r.footprint[0].y(), z1 = z0;
     for (const Vec2f& q : r.footprint) {
@@ -198,7 +198,7 @@ void texture_structure(uint64_t seed, Scene& scene) {
   std::vector<RoomFinish> finish;
   for (const Room& r : scene.rooms) finish.push_back(room_finish(seed, r));
   auto finish_at = [&](float x, float z) -> const RoomFinish* {
-    const Room* r = room_at(scene, x, z);
+    const Room* r = room_holding(scene, x, z);
     return r ? &finish[static_cast<size_t>(r - scene.rooms.data())] : nullptr;
   };
 

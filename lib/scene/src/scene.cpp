@@ -97,24 +97,7 @@ void Scene::validate(const std::string& source) const {
         throw InputError(source, "triangle " + std::to_string(t), "vertex index out of range");
   if (triangle_object.size() != triangles.size())
     throw InputError(source, "triangle_object", "size differs from the triangle count");
-  if (!triangle_texture.empty()) {
-    if (triangle_texture.size() != triangles.size())
-      throw InputError(source, "triangle_texture", "size differs from the triangle count");
-    if (uvs.size() != nv)
-      throw InputError(source, "uvs", "textured triangles need texture coordinates");
-    for (size_t t = 0; t < triangle_texture.size(); ++t)
-      if (triangle_texture[t] < -1 || triangle_texture[t] >= static_cast<int32_t>(textures.size()))
-        throw InputError(source, "triangle " + std::to_string(t), "texture index out of range");
-  }
-  for (size_t i = 0; i < textures.size(); ++i) {
-    const Texture& x = textures[i];
-    if (x.width <= 0 || x.height <= 0 || x.width > 16384 || x.height > 16384 ||
-        x.rgb.size() != static_cast<size_t>(x.width) * static_cast<size_t>(x.height) * 3)
-      throw InputError(source, "textures[" + std::to_string(i) + "]",
-                       "size does not match its width and height (1-16384 each)");
-    if (!is_valid_utf8(x.name))
-      throw InputError(source, "textures[" + std::to_string(i) + "].name", "is not UTF-8");
-  }
+  validate_textures(source);
   std::unordered_set<int> ids;
   for (size_t i = 0; i < objects.size(); ++i) {
     const auto& o = objects[i];
@@ -140,6 +123,27 @@ void Scene::validate(const std::string& source) const {
     if (oid != 0 && !ids.count(oid))
       throw InputError(source, "triangle " + std::to_string(t),
                        "names unknown object id " + std::to_string(oid));
+  }
+}
+
+void Scene::validate_textures(const std::string& source) const {
+  if (!triangle_texture.empty()) {
+    if (triangle_texture.size() != triangles.size())
+      throw InputError(source, "triangle_texture", "size differs from the triangle count");
+    if (uvs.size() != positions.size())
+      throw InputError(source, "uvs", "textured triangles need texture coordinates");
+    for (size_t t = 0; t < triangle_texture.size(); ++t)
+      if (triangle_texture[t] < -1 || triangle_texture[t] >= static_cast<int32_t>(textures.size()))
+        throw InputError(source, "triangle " + std::to_string(t), "texture index out of range");
+  }
+  for (size_t i = 0; i < textures.size(); ++i) {
+    const Texture& x = textures[i];
+    if (x.width <= 0 || x.height <= 0 || x.width > 16384 || x.height > 16384 ||
+        x.rgb.size() != static_cast<size_t>(x.width) * static_cast<size_t>(x.height) * 3)
+      throw InputError(source, "textures[" + std::to_string(i) + "]",
+                       "size does not match its width and height (1-16384 each)");
+    if (!is_valid_utf8(x.name))
+      throw InputError(source, "textures[" + std::to_string(i) + "].name", "is not UTF-8");
   }
 }
 

@@ -86,6 +86,9 @@ struct Scene {
   /// Checks internal consistency (sizes, index ranges, finite coordinates, object ids known);
   /// throws InputError naming `source` on the first problem.
   void validate(const std::string& source) const;
+  /// The texture part of validate (triangle_texture's size and indices, uvs for textured
+  /// triangles, each texture's size and UTF-8 name), for readers that need only that.
+  void validate_textures(const std::string& source) const;
 };
 
 }  // namespace beyond
