@@ -94,8 +94,8 @@ models: build
 	$(BEYOND) gen-scenes --out datasets/train --count 8 --train 8 --seed $(TRAIN_SEED) $(DEMO_HOUSES)
 	$(BEYOND) gen-episodes --scenes datasets/train --split train --spec episodes/specs/demo.json --out episodes/train --seed $(TRAIN_SEED)
 	$(BEYOND) train goal-net --config small --episodes episodes/train/set3 --scenes-dir datasets \
-	  --out models/goalnet-small --steps 1400 --rounds 2 --max-episodes 0 --record-every 2 \
-	  --threads 2 --seed 1 --val-every 200 --checkpoint-every 50 $(RESUME)
+	  --out models/goalnet-small --steps 3000 --rounds 2 --max-episodes 0 --record-every 2 \
+	  --threads 2 --seed 1 --val-every 250 --checkpoint-every 50 $(RESUME)
 	$(BEYOND) train goal-net --config potential --episodes episodes/train/set3 --scenes-dir datasets \
 	  --out models/potential --steps 2000 --rounds 1 --max-episodes 0 --record-every 2 \
 	  --threads 2 --seed 1 --batch 16 --val-every 250 --checkpoint-every 100 $(RESUME)

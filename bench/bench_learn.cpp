@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   t.align = "lrrrr";
   double small_ms = 0.0;
   std::vector<std::vector<std::string>> rows;
-  for (const std::string name : {"small", "tiny", "thesis"}) {
+  for (const std::string name : {"small", "small-regression", "tiny", "tiny-heatmap", "thesis"}) {
     const GoalNetConfig c = GoalNetConfig::preset(name);
     const GoalNet net(c, 1);
     const MapInput in = example_input(c);

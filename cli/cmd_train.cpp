@@ -41,7 +41,9 @@ int run_goal_net(Options& a) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "trained " << o.out.string() << ": " << r.steps << " steps on " << r.train_samples
-              << " samples, validation MSE " << r.val_loss
+              << " samples, validation "
+              << (o.config == "small" || o.config == "tiny-heatmap" ? "cross-entropy " : "MSE ")
+              << r.val_loss
               << (o.config.find("potential") != std::string::npos
                       ? ", mean error of the distance to the object "
                       : ", mean goal error ")
@@ -66,10 +68,12 @@ beyond::cli::Runner setup(CLI::App& sub) {
   g->add_option("--out", o->out, "Model folder: model.pt, model.json, train_log.jsonl, loss.png")
       ->required();
   g->add_option("--config", o->train.config,
-                "thesis (512 input, BatchNorm), small (128), tiny; potential (PONI's object "
-                "potential UNet, one frontier-driven round), tiny-potential")
+                "thesis (512 input, BatchNorm), small (ours, shipped: the heatmap head on 128), "
+                "small-regression (the thesis' network on 128), tiny, tiny-heatmap; potential "
+                "(PONI's object potential UNet, one frontier-driven round), tiny-potential")
       ->capture_default_str()
-      ->check(CLI::IsMember({"thesis", "small", "tiny", "potential", "tiny-potential"}));
+      ->check(CLI::IsMember({"thesis", "small", "small-regression", "tiny", "tiny-heatmap",
+                             "potential", "tiny-potential"}));
   g->add_option("--steps", o->train.steps, "Optimiser steps in all")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000000));

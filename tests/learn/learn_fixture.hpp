@@ -55,6 +55,18 @@ inline GoalNetTrainOptions tiny_options(const std::string& out, int steps, int r
   return o;
 }
 
+/// tiny_options for an overfit test: `config`, the first `episodes` episodes, a sample every
+/// step, no augmentation (the samples are memorised as recorded).
+inline GoalNetTrainOptions overfit_options(const std::string& out, int steps,
+                                           const std::string& config, int episodes) {
+  GoalNetTrainOptions o = tiny_options(out, steps);
+  o.config = config;
+  o.max_episodes = episodes;
+  o.record_every = 1;
+  o.augment = false;
+  return o;
+}
+
 inline std::vector<json> read_log(const fs::path& p) {
   std::vector<json> out;
   std::ifstream f(p);

@@ -36,14 +36,73 @@ TEST(GoalNetConfig, ThesisConfigIsTable51) {
   EXPECT_FALSE(t.separable);  // the authors' code; the text says depthwise-separable
   EXPECT_EQ(t.optimizer, "sgd");
   EXPECT_DOUBLE_EQ(t.lr, 2.5e-3);
+  const GoalNetConfig r = GoalNetConfig::preset("small-regression");
+  EXPECT_EQ(r.input_size, 128);
+  EXPECT_EQ(r.norm, "group");
+  EXPECT_EQ(r.head, "regression");
+  EXPECT_EQ(r.widths, t.widths);  // the thesis' network on the pooled map
+  // The shipped config is ours: the heatmap head on the map and its occupancy.
   const GoalNetConfig s = GoalNetConfig::preset("small");
   EXPECT_EQ(s.input_size, 128);
-  EXPECT_EQ(s.norm, "group");
+  EXPECT_EQ(s.head, "heatmap");
+  EXPECT_EQ(s.input, "semantic+occupancy");
+  EXPECT_EQ(s.channels, 33);
+  EXPECT_EQ(s.trail_channel(), 32);
+  EXPECT_EQ(s.heading_channel(), -1);
   EXPECT_EQ(GoalNetConfig::from_json(s.to_json(), "x").to_json(), s.to_json());
   EXPECT_THROW(GoalNetConfig::preset("huge"), UsageError);
   json bad = s.to_json();
   bad["input_size"] = 100;  // does not divide 512
   EXPECT_THROW(GoalNetConfig::from_json(bad, "model.json"), InputError);
+  for (const auto& [field, value] : std::vector<std::pair<std::string, json>>{
+           {"head", "mlp"}, {"input", "semantic"}, {"unet_widths", {8, 8}}, {"channels", 32}}) {
+    json b = s.to_json();
+    b[field] = value;
+    try {
+      GoalNetConfig::from_json(b, "model.json");
+      ADD_FAILURE() << "a config with a bad " << field << " loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field == "input" ? "input" : field), std::string::npos)
+          << e.what();
+    }
+  }
+  // A card written before the heatmap head (no head / input fields) reads as the regression head.
+  json old = r.to_json();
+  old.erase("head");
+  old.erase("input");
+  old.erase("unet_widths");
+  EXPECT_EQ(GoalNetConfig::from_json(old, "x").to_json(), r.to_json());
+}
+
+TEST(GoalNet, HeatmapHeadPredictsTheCellOfItsHighestLogitFromTheTargetChannel) {
+  const GoalNetConfig c = GoalNetConfig::preset("tiny-heatmap");
+  GoalNet net(c, 5);
+  const fs::path dir = fixture().dir / "models" / "heatmap_saved";
+  net.save(dir);
+  GoalNet back = GoalNet::load(dir);
+  EXPECT_EQ(back.flat_parameters(), net.flat_parameters());
+  EXPECT_EQ(read_json(dir / "model.json")["config"]["head"], "heatmap");
+  MapInput in;
+  in.channels = c.channels;
+  in.size = c.input_size;
+  in.values.assign(static_cast<size_t>(c.channels) * c.input_size * c.input_size, 0.f);
+  const int plane = c.input_size * c.input_size;
+  in.values[static_cast<size_t>(3 * plane + 5 * c.input_size + 9)] = 1.f;  // a "bed" cell
+  for (int cls = 0; cls <= static_cast<int>(c.classes.size()); ++cls) {
+    const Vec2d a = net.predict(in, cls, 0.3), b = back.predict(in, cls, 0.3);
+    EXPECT_EQ(a, b);
+    // A cell centre of the input grid.
+    for (double x : {a.x(), a.y()}) {
+      const double cell = x * c.input_size - 0.5;
+      EXPECT_NEAR(cell, std::round(cell), 1e-5);
+      EXPECT_GE(cell, 0.0);
+      EXPECT_LT(cell, c.input_size);
+    }
+  }
+  MapInput wrong = in;
+  wrong.channels = 32;
+  wrong.values.resize(static_cast<size_t>(32) * plane);
+  EXPECT_THROW(net.predict(wrong, 0, 0.0), UsageError);
 }
 
 TEST(GoalNetInput, PoolingKeepsTheMaximumAndSparseStorageRoundTrips) {
@@ -156,25 +215,42 @@ TEST(GoalNet, SaveThenLoadPredictsIdenticallyAndChecksTheCard) {
   }
 }
 
-TEST(GoalNetTraining, TinyConfigOverfitsAFewEpisodes) {
-  GoalNetTrainOptions o = tiny_options("overfit", 300);
-  o.max_episodes = 3;
-  o.record_every = 1;
-  o.augment = false;  // memorise the samples as recorded
+namespace {
+
+/// `config` trained 300 steps on the samples of 3 episodes (overfit_options): the result and the
+/// first logged interval's loss; checks the log, the sample count and the card.
+std::pair<GoalNetTrainResult, double> overfit(const std::string& out, const std::string& config) {
+  const GoalNetTrainOptions o = overfit_options(out, 300, config, 3);
   const GoalNetTrainResult r = train_goal_net(o);
   const auto log = read_log(o.out / "train_log.jsonl");
-  ASSERT_GE(log.size(), 10u);
-  const double first = log.front()["loss"].get<double>();
+  EXPECT_GE(log.size(), 10u);
   EXPECT_GT(r.train_samples, 10u);
+  const json card = read_json(o.out / "model.json");
+  EXPECT_EQ(card["steps"], 300);
+  EXPECT_EQ(card["config"]["name"], config);
+  EXPECT_EQ(card["sha256"], sha256_file(o.out / "model.pt"));
+  return {r, log.empty() ? 0.0 : log.front()["loss"].get<double>()};
+}
+
+}  // namespace
+
+TEST(GoalNetTraining, TinyConfigOverfitsAFewEpisodes) {
+  const auto [r, first] = overfit("overfit", "tiny");
   // Stated value: within 300 steps the training MSE falls below a fifth of the first interval's
   // and below 0.004 (a goal error of about 0.09 x the map side).
   EXPECT_LT(r.loss, 0.2 * first) << "first " << first << ", last " << r.loss;
   EXPECT_LT(r.loss, 0.004);
-  EXPECT_TRUE(fs::exists(o.out / "model.pt"));
-  const json card = read_json(o.out / "model.json");
-  EXPECT_EQ(card["steps"], 300);
-  EXPECT_EQ(card["config"]["name"], "tiny");
-  EXPECT_EQ(card["sha256"], sha256_file(o.out / "model.pt"));
+}
+
+TEST(GoalNetTraining, TinyHeatmapConfigOverfitsAFewEpisodes) {
+  const auto [r, first] = overfit("overfit_heatmap", "tiny-heatmap");
+  // Stated value: the cross-entropy starts at log(16^2) = 5.5 (a flat heatmap; 3.9 as the mean of
+  // the first 10 steps) and within 300 steps falls below 3.2, 0.35 above the target's own
+  // entropy (a Gaussian of one cell: 2.84).
+  EXPECT_LT(r.loss, first - 0.5);
+  EXPECT_LT(r.loss, 3.2) << "first " << first;
+  const json card = read_json(fixture().dir / "models" / "overfit_heatmap" / "model.json");
+  EXPECT_TRUE(card["validation"].contains("cross_entropy"));
 }
 
 TEST(GoalNetTraining, OneThreadSameSeedGivesIdenticalWeightsThroughDaggerRounds) {

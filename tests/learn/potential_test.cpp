@@ -180,11 +180,7 @@ TEST(PotentialNet, SampleFilesRoundTripSymmetriesAndRejectCorruption) {
 }
 
 TEST(PotentialNetTraining, TinyConfigLearnsSaveLoadIsIdenticalAndCardsAreChecked) {
-  GoalNetTrainOptions o = tiny_options("potential_overfit", 200);
-  o.config = "tiny-potential";
-  o.max_episodes = 4;
-  o.record_every = 1;
-  o.augment = false;
+  const GoalNetTrainOptions o = overfit_options("potential_overfit", 200, "tiny-potential", 4);
   const GoalNetTrainResult r = train_potential_net(o);
   EXPECT_GT(r.train_samples, 10u);
   const auto log = read_log(o.out / "train_log.jsonl");

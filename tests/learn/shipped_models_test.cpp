@@ -54,13 +54,16 @@ TEST(ShippedModels, EachMatchesItsCardLoadsAndPredictsInsideTheMap) {
     const GoalNetConfig& c = net.config();
     SemanticMapConfig mc;
     mc.grid = GridGeometry{c.map_size, c.map_resolution};
-    mc.channels = c.channels;
     SemanticMap map(mc);
+    OccupancyConfig oc;
+    oc.grid = mc.grid;
+    OccupancyMap occ(oc);
+    occ.set(Cell{c.map_size / 2, c.map_size / 2}, CellState::Free);
     MapPose pose;
     pose.x = 1.0;
     map.mark_visited(pose);
     for (const std::string& cls : c.classes) {
-      const Vec2d uv = net.predict(map, net.class_index(cls), 0.0);
+      const Vec2d uv = net.predict(map, occ, net.class_index(cls), 0.0);
       EXPECT_GE(uv.x(), 0.0);
       EXPECT_LE(uv.x(), 1.0);
       EXPECT_GE(uv.y(), 0.0);

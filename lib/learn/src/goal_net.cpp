@@ -40,7 +40,32 @@ torch::Tensor EncoderBlockImpl::forward(const torch::Tensor& x) {
   return normalise.forward(spatial(pointwise(torch::relu(x))));
 }
 
-GoalNetModuleImpl::GoalNetModuleImpl(const GoalNetConfig& c) {
+GoalNetModuleImpl::GoalNetModuleImpl(const GoalNetConfig& c)
+    : heatmap(c.heatmap()), classes(static_cast<int64_t>(c.classes.size())), size(c.input_size) {
+  if (heatmap) {
+    const auto& w = c.unet_widths;
+    const int in = c.channels + 1;  // the map + the target class's channel
+    int groups = std::min(8, w[0]);
+    while (w[0] % groups != 0) --groups;
+    stem = register_module(
+        "stem", torch::nn::Sequential(
+                    torch::nn::Conv2d(
+                        torch::nn::Conv2dOptions(in, w[0], 3).stride(2).padding(1).bias(false)),
+                    torch::nn::GroupNorm(groups, w[0]), torch::nn::ReLU()));
+    down1 = register_module("down1", ConvStack(w[0], w[1], 1));
+    down2 = register_module("down2", ConvStack(w[1], w[2], 2));
+    down3 = register_module("down3", ConvStack(w[2], w[3], 2));
+    down4 = register_module("down4", ConvStack(w[3], w[4], 2));
+    up3 = register_module("up3", ConvStack(w[4] + w[3], w[3], 1));
+    up2 = register_module("up2", ConvStack(w[3] + w[2], w[2], 1));
+    up1 = register_module("up1", ConvStack(w[2] + w[1], w[1], 1));
+    up0 = register_module("up0", ConvStack(w[1] + in, 8, 1));
+    orientation = register_module("orientation", torch::nn::Linear(1, 8));
+    embedding = register_module("embedding", torch::nn::Embedding(classes + 1, 8));
+    context = register_module("context", torch::nn::Linear(16, w[4]));
+    logits = register_module("logits", torch::nn::Conv2d(torch::nn::Conv2dOptions(8, 1, 1)));
+    return;
+  }
   for (int i = 0; i < 6; ++i)
     encoder->push_back(EncoderBlock(c.widths[static_cast<size_t>(i)],
                                     c.widths[static_cast<size_t>(i) + 1], c.separable, c.norm));
@@ -52,8 +77,46 @@ GoalNetModuleImpl::GoalNetModuleImpl(const GoalNetConfig& c) {
   fc2 = register_module("fc2", torch::nn::Linear(c.hidden, 2));
 }
 
+torch::Tensor GoalNetModuleImpl::heatmap_forward(const torch::Tensor& map, const torch::Tensor& yaw,
+                                                 const torch::Tensor& cls) {
+  namespace F = torch::nn::functional;
+  const int64_t b = map.size(0), s = map.size(2);
+  // The target class's channel (class i is map channel i; zero for a class the model lacks).
+  const auto known = cls.lt(classes);
+  const auto ch = cls.clamp_max(classes - 1).view({b, 1, 1, 1}).expand({b, 1, s, s});
+  const auto target = map.gather(1, ch) * known.to(torch::kFloat32).view({b, 1, 1, 1});
+  const auto x = torch::cat({map, target}, 1).contiguous(at::MemoryFormat::ChannelsLast);
+  auto pool = [](const torch::Tensor& t) { return F::max_pool2d(t, F::MaxPool2dFuncOptions(2)); };
+  auto up = [](const torch::Tensor& t) {
+    return F::interpolate(t, F::InterpolateFuncOptions()
+                                 .scale_factor(std::vector<double>{2.0, 2.0})
+                                 .mode(torch::kNearest));
+  };
+  const auto e1 = down1(stem->forward(x));  // S/2
+  const auto e2 = down2(pool(e1));          // S/4
+  const auto e3 = down3(pool(e2));          // S/8
+  auto e4 = down4(pool(e3));                // S/16
+  const auto c = context(torch::cat({torch::relu(orientation(yaw)), embedding(cls)}, 1));
+  e4 = e4 + c.view({b, -1, 1, 1});
+  const auto d3 = up3(torch::cat({up(e4), e3}, 1));
+  const auto d2 = up2(torch::cat({up(d3), e2}, 1));
+  const auto d1 = up1(torch::cat({up(d2), e1}, 1));
+  const auto d0 = up0(torch::cat({up(d1), x}, 1));
+  return logits(d0).flatten(1);
+}
+
+torch::Tensor GoalNetModuleImpl::uv(const torch::Tensor& map, const torch::Tensor& yaw,
+                                    const torch::Tensor& cls) {
+  if (!heatmap) return forward(map, yaw, cls);
+  const auto best = forward(map, yaw, cls).argmax(1);
+  const auto col = best.remainder(size).to(torch::kFloat32);
+  const auto row = best.div(size, "floor").to(torch::kFloat32);
+  return torch::stack({(col + 0.5) / size, (row + 0.5) / size}, 1);
+}
+
 torch::Tensor GoalNetModuleImpl::forward(const torch::Tensor& map, const torch::Tensor& yaw,
                                          const torch::Tensor& cls) {
+  if (heatmap) return heatmap_forward(map, yaw, cls);
   auto h = encoder->forward(map).flatten(1);
   auto o = torch::relu(orientation(yaw));
   auto e = embedding(cls);
@@ -106,14 +169,15 @@ Vec2d GoalNet::predict(const MapInput& input, int class_index, double yaw) const
       {1},
       static_cast<int64_t>(std::clamp<int>(class_index, 0, static_cast<int>(c.classes.size()))),
       torch::kInt64);
-  auto out = impl_->net->forward(x, y, k);
+  auto out = impl_->net->uv(x, y, k);
   auto a = out.accessor<float, 2>();
   return {a[0][0], a[0][1]};
 }
 
-Vec2d GoalNet::predict(const SemanticMap& map, int class_index, double yaw) const {
+Vec2d GoalNet::predict(const SemanticMap& map, const OccupancyMap& occupancy, int class_index,
+                       double yaw) const {
   thread_local MapInput input;
-  pool_map(map, impl_->config.input_size, input);
+  goal_net_input(impl_->config, map, occupancy, input);
   return predict(input, class_index, yaw);
 }
 

@@ -5,6 +5,7 @@
 #include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/learn/goal_net.hpp>
+#include <beyond/learn/potential_net.hpp>
 #include <beyond/mapping/semantic_map.hpp>
 
 #include <openssl/evp.h>
@@ -32,9 +33,15 @@ GoalNetConfig GoalNetConfig::preset(const std::string& name) {
     c.optimizer = "sgd";
     c.lr = 2.5e-3;
     c.batch = 8;
+  } else if (name == "small-regression") {
+    c.input_size = 128;
+    c.norm = "group";
   } else if (name == "small") {
     c.input_size = 128;
     c.norm = "group";
+    c.head = "heatmap";
+    c.input = "semantic+occupancy";
+    c.channels = 33;
   } else if (name == "tiny") {
     c.map_size = 64;
     c.input_size = 16;
@@ -42,8 +49,18 @@ GoalNetConfig GoalNetConfig::preset(const std::string& name) {
     c.hidden = 32;
     c.lr = 1e-2;
     c.batch = 8;
+  } else if (name == "tiny-heatmap") {
+    c.map_size = 64;
+    c.input_size = 16;
+    c.head = "heatmap";
+    c.input = "semantic+occupancy";
+    c.channels = 33;
+    c.unet_widths = {8, 8, 8, 8, 8};
+    c.lr = 1e-2;
+    c.batch = 8;
   } else {
-    throw UsageError("unknown goal-net config \"" + name + "\" (expected thesis, small or tiny)");
+    throw UsageError("unknown goal-net config \"" + name +
+                     "\" (expected thesis, small, small-regression, tiny or tiny-heatmap)");
   }
   return c;
 }
@@ -63,10 +80,26 @@ void GoalNetConfig::validate(const std::string& source) const {
   if (input_size < 1 || input_size > map_size || map_size % input_size != 0)
     fail("input_size", "must divide map_size (" + std::to_string(map_size) + ")");
   if (channels < 1 || channels > 256) fail("channels", "must be in [1, 256]");
-  if (widths.size() != 7) fail("widths", "must hold 7 channel counts (6 blocks)");
-  if (widths.front() != channels) fail("widths", "widths[0] must equal channels");
-  for (int w : widths)
-    if (w < 1 || w > 2048) fail("widths", "each must be in [1, 2048]");
+  if (input != "semantic" && input != "semantic+occupancy")
+    fail("input", "must be \"semantic\" or \"semantic+occupancy\"");
+  if (input == "semantic+occupancy" && channels != 33)
+    fail("channels", "must be 33 for input semantic+occupancy (30 classes, free, obstacle, trail)");
+  if (input == "semantic" && channels != 32)
+    fail("channels", "must be 32 for input semantic (30 classes, heading, trail)");
+  if (head != "regression" && head != "heatmap")
+    fail("head", "must be \"regression\" or \"heatmap\"");
+  if (head == "regression") {
+    if (widths.size() != 7) fail("widths", "must hold 7 channel counts (6 blocks)");
+    if (widths.front() != channels) fail("widths", "widths[0] must equal channels");
+    for (int w : widths)
+      if (w < 1 || w > 2048) fail("widths", "each must be in [1, 2048]");
+  } else {
+    if (input_size % 16 != 0) fail("input_size", "must be a multiple of 16 for the heatmap head");
+    if (unet_widths.size() != 5) fail("unet_widths", "must hold 5 channel counts (5 levels)");
+    for (int w : unet_widths)
+      if (w < 1 || w > 2048) fail("unet_widths", "each must be in [1, 2048]");
+    if (classes.size() > 30) fail("classes", "at most 30 (class i is map channel i)");
+  }
   if (norm != "batch" && norm != "group") fail("norm", "must be \"batch\" or \"group\"");
   if (hidden < 1 || hidden > 8192) fail("hidden", "must be in [1, 8192]");
   if (classes.empty()) fail("classes", "must name at least one goal class");
@@ -81,7 +114,10 @@ json GoalNetConfig::to_json() const {
               {"map_resolution", map_resolution},
               {"input_size", input_size},
               {"channels", channels},
+              {"input", input},
+              {"head", head},
               {"widths", widths},
+              {"unet_widths", unet_widths},
               {"norm", norm},
               {"separable", separable},
               {"hidden", hidden},
@@ -100,6 +136,9 @@ GoalNetConfig GoalNetConfig::from_json(const json& j, const std::string& source)
     c.map_resolution = j.at("map_resolution").get<double>();
     c.input_size = j.at("input_size").get<int>();
     c.channels = j.at("channels").get<int>();
+    c.input = j.value("input", c.input);
+    c.head = j.value("head", c.head);
+    c.unet_widths = j.value("unet_widths", c.unet_widths);
     c.widths = j.at("widths").get<std::vector<int>>();
     c.norm = j.at("norm").get<std::string>();
     c.separable = j.at("separable").get<bool>();
@@ -141,6 +180,21 @@ void pool_map(const SemanticMap& map, int size, MapInput& out) {
       }
     }
   }
+}
+
+void goal_net_input(const GoalNetConfig& config, const SemanticMap& semantic,
+                    const OccupancyMap& occupancy, MapInput& out) {
+  if (config.input == "semantic") {
+    pool_map(semantic, config.input_size, out);
+    return;
+  }
+  PotentialNetConfig p;
+  p.name = config.name;
+  p.map_size = config.map_size;
+  p.map_resolution = config.map_resolution;
+  p.input_size = config.input_size;
+  p.semantic_channels = config.channels - 3;
+  potential_input(semantic, occupancy, p, out);
 }
 
 Vec2d map_uv(const GridGeometry& g, double x, double z) {

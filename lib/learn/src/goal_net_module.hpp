@@ -3,6 +3,8 @@
 #include <beyond/learn/goal_net.hpp>
 #include <beyond/learn/model_card.hpp>
 
+#include "potential_net_module.hpp"
+
 #include <torch/torch.h>
 
 #include <functional>
@@ -20,12 +22,29 @@ TORCH_MODULE(EncoderBlock);
 
 struct GoalNetModuleImpl : torch::nn::Module {
   explicit GoalNetModuleImpl(const GoalNetConfig& c);
-  /// map [B, C, S, S] float, yaw [B, 1] float, cls [B] int64 -> [B, 2] in (0, 1).
+  /// map [B, C, S, S] float, yaw [B, 1] float, cls [B] int64 -> head "regression": [B, 2] in
+  /// (0, 1); head "heatmap": [B, S * S] logits, cell row * S + col.
   torch::Tensor forward(const torch::Tensor& map, const torch::Tensor& yaw,
                         const torch::Tensor& cls);
+  /// The goal (u, v) [B, 2]: forward() for "regression", the highest logit's cell centre for
+  /// "heatmap".
+  torch::Tensor uv(const torch::Tensor& map, const torch::Tensor& yaw, const torch::Tensor& cls);
+
+  bool heatmap = false;
+  int64_t classes = 0, size = 0;
   torch::nn::Sequential encoder;
   torch::nn::Linear orientation{nullptr}, fc1{nullptr}, fc2{nullptr};
   torch::nn::Embedding embedding{nullptr};
+  // The heatmap head's UNet.
+  torch::nn::Sequential stem{nullptr};
+  ConvStack down1{nullptr}, down2{nullptr}, down3{nullptr}, down4{nullptr}, up3{nullptr},
+      up2{nullptr}, up1{nullptr}, up0{nullptr};
+  torch::nn::Linear context{nullptr};
+  torch::nn::Conv2d logits{nullptr};
+
+ private:
+  torch::Tensor heatmap_forward(const torch::Tensor& map, const torch::Tensor& yaw,
+                                const torch::Tensor& cls);
 };
 TORCH_MODULE(GoalNetModule);
 

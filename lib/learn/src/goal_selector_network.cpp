@@ -86,9 +86,10 @@ class NetworkSelector : public GoalSelector {
       throw UsageError(
           "goal selector \"network\" needs the semantic map (map "
           "\"semantic-occupancy\" with channels \"fixed\")");
+    const int want_channels = nc.input == "semantic" ? nc.channels : 32;
     if (map->size() != nc.map_size ||
         std::abs(map->geometry().resolution - nc.map_resolution) > 1e-9 ||
-        map->channels() != nc.channels)
+        map->channels() != want_channels)
       throw UsageError("goal selector \"network\": model " + config_.model + " takes a " +
                        std::to_string(nc.map_size) + "-cell map at " +
                        std::to_string(nc.map_resolution) + " m, the pipeline's map has " +
@@ -98,7 +99,7 @@ class NetworkSelector : public GoalSelector {
     out.target = true;
     const int t = ctx.obs->step;
     if (!last_ || t % config_.every == 0) {
-      Cell c = uv_cell(net_.predict(*map, class_, ctx.pose.yaw), map->size());
+      Cell c = uv_cell(net_.predict(*map, ctx.map->occupancy(), class_, ctx.pose.yaw), map->size());
       if (config_.snap) c = snap(ctx, c);
       last_ = c;
     }

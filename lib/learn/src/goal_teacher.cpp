@@ -130,9 +130,9 @@ class GoalTeacher : public Agent {
     (key_ % 10 == 0 ? sink_->val : sink_->train).push_back(std::move(s));
   }
 
-  /// This step's map max-pooled to the network's input.
+  /// This step's maps pooled to the network's input.
   const MapInput& input(const SemanticMap& map) {
-    if (!pooled_) pool_map(map, config_.input_size, input_);
+    if (!pooled_) goal_net_input(config_, map, maps_.occupancy(), input_);
     pooled_ = true;
     return input_;
   }

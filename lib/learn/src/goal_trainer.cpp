@@ -46,7 +46,8 @@ Batch make_batch(const std::vector<GoalSample>& samples, const std::vector<size_
       throw UsageError("goal-net samples of " + std::to_string(s.map.channels) + "x" +
                        std::to_string(s.map.size) + "^2 do not fit config " + c.name);
     const int sym = rng != nullptr ? static_cast<int>(rng->below(8)) : 0;
-    const GoalSample a = sym != 0 ? transformed(s, sym) : GoalSample{};
+    const GoalSample a =
+        sym != 0 ? transformed(s, sym, c.heading_channel(), c.trail_channel()) : GoalSample{};
     const GoalSample& x = sym != 0 ? a : s;
     x.map.to_dense(m + i * per);
     y[i][0] = x.yaw;
@@ -57,6 +58,38 @@ Batch make_batch(const std::vector<GoalSample>& samples, const std::vector<size_
   // Channels-last: oneDNN's convolutions train about 2x faster on it than on NCHW here.
   out.map = out.map.contiguous(at::MemoryFormat::ChannelsLast);
   return out;
+}
+
+/// The heatmap head's target: per sample a Gaussian of sigma one cell around the target's cell,
+/// normalised to sum 1 ([B, S * S]).
+torch::Tensor heatmap_target(const torch::Tensor& target_uv, int size) {
+  const int64_t b = target_uv.size(0);
+  auto out = torch::zeros({b, static_cast<int64_t>(size) * size}, torch::kFloat32);
+  auto t = target_uv.accessor<float, 2>();
+  float* o = out.data_ptr<float>();
+  for (int64_t i = 0; i < b; ++i) {
+    const Cell c = uv_cell(Vec2d(t[i][0], t[i][1]), size);
+    float* row = o + i * size * size;
+    double sum = 0.0;
+    for (int dr = -2; dr <= 2; ++dr)
+      for (int dc = -2; dc <= 2; ++dc) {
+        const int r = c.row + dr, k = c.col + dc;
+        if (r < 0 || r >= size || k < 0 || k >= size) continue;
+        const float w = static_cast<float>(std::exp(-0.5 * (dr * dr + dc * dc)));
+        row[r * size + k] = w;
+        sum += w;
+      }
+    for (int j = 0; j < size * size; ++j) row[j] = static_cast<float>(row[j] / sum);
+  }
+  return out;
+}
+
+/// The training loss of a batch: MSE of (u, v) for the regression head, the cross-entropy against
+/// heatmap_target for the heatmap head.
+torch::Tensor batch_loss(GoalNetModule& net, const GoalNetConfig& c, const Batch& b) {
+  const auto out = net->forward(b.map, b.yaw, b.cls);
+  if (!c.heatmap()) return torch::mse_loss(out, b.target);
+  return -(heatmap_target(b.target, c.input_size) * torch::log_softmax(out, 1)).sum(1).mean();
 }
 
 std::unique_ptr<torch::optim::Optimizer> make_optimizer(GoalNetModule& net, const GoalNetConfig& c,
@@ -79,12 +112,15 @@ std::pair<double, double> evaluate_goal_net(GoalNet& gn, const std::vector<GoalS
     std::vector<size_t> idx;
     for (size_t j = i; j < std::min(samples.size(), i + 32); ++j) idx.push_back(j);
     const Batch b = make_batch(samples, idx, c);
-    const auto d = im.net->forward(b.map, b.yaw, b.cls) - b.target;
-    se += d.pow(2).sum().item<double>();
+    const auto d = im.net->uv(b.map, b.yaw, b.cls) - b.target;
+    if (c.heatmap())
+      se += batch_loss(im.net, c, b).item<double>() * static_cast<double>(idx.size());
+    else
+      se += d.pow(2).sum().item<double>() / 2.0;
     err += d.pow(2).sum(1).sqrt().sum().item<double>();
   }
   const double n = static_cast<double>(samples.size());
-  return {se / (2.0 * n), err / n * c.map_size * c.map_resolution};
+  return {se / n, err / n * c.map_size * c.map_resolution};
 }
 
 namespace {
@@ -177,7 +213,7 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
       std::vector<size_t> idx(static_cast<size_t>(config.batch));
       for (size_t& i : idx) i = rng.below(train.size());
       const Batch b = make_batch(train, idx, config, o.augment ? &rng : nullptr);
-      return torch::mse_loss(im.net->forward(b.map, b.yaw, b.cls), b.target);
+      return batch_loss(im.net, config, b);
     };
     const ValFn validate = [&] {
       const auto v = evaluate_goal_net(gn, val);
@@ -189,9 +225,12 @@ GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& o) {
   progress.finish();
   const GoalNetTrainResult res =
       finish_training(loop, step, train.size(), val.size(), evaluate_goal_net(gn, val));
+  const std::string loss_name = config.heatmap() ? "cross_entropy" : "mse";
   gn.save(o.out, model_card(o, res, rounds, json::object(),
-                            {{"mse", res.val_loss}, {"mean_goal_error_m", res.val_error_m}}));
-  plot_log(log, o.out / "loss", "goal-net training", "MSE (normalised map coordinates)");
+                            {{loss_name, res.val_loss}, {"mean_goal_error_m", res.val_error_m}}));
+  plot_log(log, o.out / "loss", "goal-net training",
+           config.heatmap() ? "cross-entropy (target cell, sigma 1 cell)"
+                            : "MSE (normalised map coordinates)");
   return res;
 }
 

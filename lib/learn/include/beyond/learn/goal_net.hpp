@@ -9,10 +9,22 @@
 /// orientation through Linear(1, 8) + ReLU; the goal class through Embedding(classes + 1, 8) (the
 /// last row: a class the model was not trained on); concatenated -> FC hidden -> ReLU -> FC 2 ->
 /// sigmoid = the goal (u, v) = (col, row) / input_size in [0, 1]^2 of the map.
-/// Configs: "thesis" (512 input, BatchNorm, as Table 5.1), "small" (the map max-pooled to 128,
-/// GroupNorm), "tiny" (for tests: a 64-cell map pooled to 16, narrow). The 3x3 convolutions are
-/// ordinary by default, as the authors' code; separable = true makes them depthwise-separable,
-/// as the thesis' text says.
+/// Configs: "thesis" (512 input, BatchNorm, as Table 5.1), "small-regression" (the same network on
+/// the map max-pooled to 128, GroupNorm), "tiny" (for tests: a 64-cell map pooled to 16, narrow).
+/// The 3x3 convolutions are ordinary by default, as the authors' code; separable = true makes
+/// them depthwise-separable, as the thesis' text says.
+///
+/// Ours, head "heatmap" (configs "small", the shipped one, and "tiny-heatmap" for tests): the
+/// same task and target, but the goal is a cell, not a regressed point. The input adds the
+/// target class's map channel to the map (input "semantic+occupancy" also replaces the heading
+/// channel by the occupancy map's free and obstacle cells, as the potential head's input); a
+/// UNet (a stride-2 stem, four levels of 3x3 conv + GroupNorm + ReLU down to input_size / 16,
+/// the orientation and class embeddings added to the deepest features through a Linear, four
+/// decoder levels with skip connections, the last one at input_size on the input itself) gives
+/// one logit per input cell; trained with cross-entropy against the target's cell (a Gaussian
+/// of one cell around it), the goal is the cell of the highest logit. A regressed point is the
+/// mean of the places the object may be: between two instances or inside an obstacle, the
+/// thesis' own failure modes (section 6.1.3); the heatmap's mode is one of them.
 ///
 /// Orientation input: the map is in the episode's start frame, so the thesis' "starting
 /// orientation" is 0 by construction here; the input is the agent's current heading in that frame
@@ -37,13 +49,18 @@
 namespace beyond {
 
 class SemanticMap;
+class OccupancyMap;
 
 struct GoalNetConfig {
-  std::string name = "small";   ///< "thesis", "small", "tiny" (or a user's name)
+  std::string name = "small";   ///< "thesis", "small", "small-regression", "tiny", "tiny-heatmap"
   int map_size = 512;           ///< the agent's map: cells per side
   double map_resolution = 0.1;  ///< m per cell of the agent's map
   int input_size = 128;         ///< the map max-pooled to this (map_size % input_size == 0)
-  int channels = 32;            ///< map channels (30 semantic + heading + trail)
+  int channels =
+      32;  ///< input channels: 30 semantic + heading + trail, or 30 + free, obstacle, trail
+  std::string input = "semantic";   ///< "semantic" (the map) or "semantic+occupancy" (see above)
+  std::string head = "regression";  ///< "regression" (the thesis) or "heatmap" (ours)
+  std::vector<int> unet_widths = {24, 24, 48, 64, 96};        ///< heatmap: the five levels' widths
   std::vector<int> widths = {32, 64, 128, 256, 128, 64, 32};  ///< 7 entries: 6 blocks
   std::string norm = "group";        ///< "batch" (thesis) or "group" (8 groups, small batches)
   bool separable = false;            ///< depthwise-separable 3x3 convolutions
@@ -58,6 +75,10 @@ struct GoalNetConfig {
   static GoalNetConfig preset(const std::string& name);
   /// The encoder's output features (widths[6] * side^2 after six stride-2 convolutions).
   int encoder_features() const;
+  bool heatmap() const { return head == "heatmap"; }
+  /// The input's heading and trail channels (-1: none), for the map symmetries.
+  int heading_channel() const { return input == "semantic" ? 30 : -1; }
+  int trail_channel() const { return input == "semantic" ? 31 : channels - 1; }
   /// Throws InputError(source, field, ...) for an inconsistent field.
   void validate(const std::string& source) const;
   json to_json() const;
@@ -75,6 +96,11 @@ struct MapInput {
 /// Max-pools `map` (its written region only: the rest is zero) into `out` by the factor
 /// map.size() / size. Throws UsageError when the sizes do not divide or the channels differ.
 void pool_map(const SemanticMap& map, int size, MapInput& out);
+/// The network input of one step for `config`: pool_map of the semantic map (input "semantic"),
+/// or potential_input's channels (input "semantic+occupancy": the 30 class channels, free,
+/// obstacle, trail). UsageError when the maps do not fit the config.
+void goal_net_input(const GoalNetConfig& config, const SemanticMap& semantic,
+                    const OccupancyMap& occupancy, MapInput& out);
 
 /// The network's coordinates of map point (x, z): (u, v) = (col + 0.5, row + 0.5) / size with
 /// (col, row) the continuous cell coordinates (cell centres at integers), clamped to [0, 1].
@@ -135,8 +161,9 @@ class GoalNet {
   int class_index(const std::string& category) const;
   /// The prediction (u, v) in [0, 1]^2 for one input (torch on the calling thread only).
   Vec2d predict(const MapInput& input, int class_index, double yaw) const;
-  /// pool_map(map) then predict.
-  Vec2d predict(const SemanticMap& map, int class_index, double yaw) const;
+  /// goal_net_input(maps) then predict.
+  Vec2d predict(const SemanticMap& map, const OccupancyMap& occupancy, int class_index,
+                double yaw) const;
   /// Weights and buffers as one flat vector (tests: identical training gives identical weights).
   std::vector<float> flat_parameters() const;
   int64_t parameter_count() const;

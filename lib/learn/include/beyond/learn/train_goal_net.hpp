@@ -68,7 +68,8 @@ struct GoalNetTrainResult {
   int steps = 0;
   size_t train_samples = 0, val_samples = 0;
   double loss = 0.0;         ///< mean training loss of the last log interval
-  double val_loss = 0.0;     ///< final validation MSE (normalised map coordinates)
+  double val_loss = 0.0;     ///< final validation loss: MSE (regression head, normalised map
+                             ///< coordinates) or cross-entropy (heatmap head)
   double val_error_m = 0.0;  ///< final mean goal error on validation samples (m)
   double seconds = 0.0;
 };
@@ -77,7 +78,8 @@ struct GoalNetTrainResult {
 /// touched (unknown config, missing episodes, OUT not empty without resume).
 GoalNetTrainResult train_goal_net(const GoalNetTrainOptions& options);
 
-/// Validation MSE and mean error (m) of `net` on `samples` (eval mode, batches of 32).
+/// Validation loss (as GoalNetTrainResult::val_loss) and mean goal error (m) of `net` on
+/// `samples` (eval mode, batches of 32).
 std::pair<double, double> evaluate_goal_net(GoalNet& net, const std::vector<GoalSample>& samples);
 
 /// The teacher's rollouts of one round (see the file comment): samples sorted by (episode, step),
