@@ -60,6 +60,11 @@ DEMO_MAPPING      ?= beyond-oracle frontier beyond beyond-potential
 DEMO_MAP_EPISODES ?= 128
 DEMO_POINTNAV     ?= exchangeable
 DEMO_SETS         := set0 set1 set2 set3
+# The evaluations run DEMO_JOBS at a time with DEMO_THREADS threads each: one run loads its four
+# houses on one core (glTF parsing, the ray tracer's BVH), and two runs side by side keep both
+# cores busy. Results do not depend on either number.
+DEMO_JOBS         ?= $(JOBS)
+DEMO_THREADS      ?= 1
 # The demo houses (issue 11): open plans, textures, 1-3 storeys with stairs, real furniture from
 # Debian's sweethome3d-furniture catalogues. CI's gate (.ci/gate.sh) reads the same file.
 DEMO_HOUSES       := $(shell cat datasets/demo.flags)
@@ -71,15 +76,15 @@ demo: build
 	$(BEYOND) gen-episodes --task pointnav --per-set 32 --scenes datasets/demo --split test --spec episodes/specs/demo.json --out episodes/demo-pointnav --seed $(SEED)
 	$(BEYOND) info episodes/demo/set0
 	@rm -rf runs/demo
-	@for p in $(DEMO_BASELINES) $(DEMO_MAPPING); do for s in $(DEMO_SETS); do \
-	  max=0; case " $(DEMO_MAPPING) " in *" $$p "*) max=$(DEMO_MAP_EPISODES);; esac; \
-	  echo "eval $$p $$s"; \
-	  $(BEYOND) -q eval --episodes episodes/demo/$$s --pipeline $$p --out runs/demo/$$p-$$s --scenes-dir datasets --seed $(SEED) --max-episodes $$max --record trajectories || exit 1; \
-	done; done
-	@for p in $(DEMO_POINTNAV); do for s in $(DEMO_SETS); do \
-	  echo "eval $$p $$s (pointnav)"; \
-	  $(BEYOND) -q eval --episodes episodes/demo-pointnav/$$s --pipeline $$p --out runs/demo/$$p-$$s --scenes-dir datasets --seed $(SEED) --record trajectories || exit 1; \
-	done; done
+	@{ for p in $(DEMO_MAPPING) $(DEMO_BASELINES); do for s in $(DEMO_SETS); do \
+	    max=0; case " $(DEMO_MAPPING) " in *" $$p "*) max=$(DEMO_MAP_EPISODES);; esac; \
+	    echo "$$p $$s $$max demo"; \
+	  done; done; \
+	  for p in $(DEMO_POINTNAV); do for s in $(DEMO_SETS); do echo "$$p $$s 0 demo-pointnav"; done; done; } | \
+	  xargs -P $(DEMO_JOBS) -L 1 sh -c 'echo "eval $$0 $$1 ($$3)"; \
+	    $(BEYOND) -q eval --episodes episodes/$$3/$$1 --pipeline $$0 --out runs/demo/$$0-$$1 \
+	      --scenes-dir datasets --seed $(SEED) --max-episodes $$2 --threads $(DEMO_THREADS) \
+	      --record trajectories >/dev/null' || exit 1
 	$(BEYOND) report --runs runs/demo --out reports/demo --thresholds reports/demo-thresholds.json
 	@echo "report: reports/demo/index.html"
 

@@ -1,6 +1,7 @@
 // lib/learn: the goal network (configs, input, save/load), its training (overfit, determinism,
 // resume) and the "network" goal selector in a pipeline. Only tiny configs train here.
 #include <beyond/agents/agent.hpp>
+#include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/episodes/generate.hpp>
 #include <beyond/eval/runner.hpp>
@@ -54,16 +55,19 @@ TEST(GoalNetConfig, ThesisConfigIsTable51) {
   json bad = s.to_json();
   bad["input_size"] = 100;  // does not divide 512
   EXPECT_THROW(GoalNetConfig::from_json(bad, "model.json"), InputError);
-  for (const auto& [field, value] : std::vector<std::pair<std::string, json>>{
-           {"head", "mlp"}, {"input", "semantic"}, {"unet_widths", {8, 8}}, {"channels", 32}}) {
+  for (const auto& [field, value] :
+       std::vector<std::pair<std::string, json>>{{"head", "mlp"},
+                                                 {"input", "rgb"},
+                                                 {"unet_widths", {8, 8}},
+                                                 {"channels", 32},
+                                                 {"classes", {"couch", "chair"}}}) {
     json b = s.to_json();
     b[field] = value;
     try {
       GoalNetConfig::from_json(b, "model.json");
       ADD_FAILURE() << "a config with a bad " << field << " loaded";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(field == "input" ? "input" : field), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   }
   // A card written before the heatmap head (no head / input fields) reads as the regression head.
@@ -245,12 +249,29 @@ TEST(GoalNetTraining, TinyConfigOverfitsAFewEpisodes) {
 TEST(GoalNetTraining, TinyHeatmapConfigOverfitsAFewEpisodes) {
   const auto [r, first] = overfit("overfit_heatmap", "tiny-heatmap");
   // Stated value: the cross-entropy starts at log(16^2) = 5.5 (a flat heatmap; 3.9 as the mean of
-  // the first 10 steps) and within 300 steps falls below 3.2, 0.35 above the target's own
-  // entropy (a Gaussian of one cell: 2.84).
+  // the first 10 steps) and within 300 steps falls below 3.2, 0.46 above the target's own
+  // entropy (a Gaussian of one cell away from the edges: 2.74).
   EXPECT_LT(r.loss, first - 0.5);
   EXPECT_LT(r.loss, 3.2) << "first " << first;
-  const json card = read_json(fixture().dir / "models" / "overfit_heatmap" / "model.json");
-  EXPECT_TRUE(card["validation"].contains("cross_entropy"));
+  const fs::path dir = fixture().dir / "models" / "overfit_heatmap";
+  EXPECT_TRUE(read_json(dir / "model.json")["validation"].contains("cross_entropy"));
+  // The decoded goal (the highest logit's cell, through the class's own channel) is the memorised
+  // target's cell: on the training samples, within one cell on average.
+  const GoalNet net = GoalNet::load(dir);
+  const GoalNetConfig& c = net.config();
+  const auto samples = read_samples(dir / "rounds" / "0" / "samples.bin");
+  ASSERT_FALSE(samples.empty());
+  double cells = 0.0;
+  for (const GoalSample& smp : samples) {
+    MapInput in;
+    in.channels = c.channels;
+    in.size = c.input_size;
+    in.values.resize(static_cast<size_t>(c.channels) * c.input_size * c.input_size);
+    smp.map.to_dense(in.values.data());
+    const Vec2d uv = net.predict(in, smp.class_index, smp.yaw * kPi);
+    cells += std::hypot(uv.x() - smp.u, uv.y() - smp.v) * c.input_size;
+  }
+  EXPECT_LT(cells / static_cast<double>(samples.size()), 1.0);
 }
 
 TEST(GoalNetTraining, OneThreadSameSeedGivesIdenticalWeightsThroughDaggerRounds) {

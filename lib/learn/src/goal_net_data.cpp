@@ -2,6 +2,7 @@
 // parts of goal_net.hpp that need no torch.
 #include "binary_io.hpp"
 
+#include <beyond/agents/modules.hpp>
 #include <beyond/core/constants.hpp>
 #include <beyond/core/error.hpp>
 #include <beyond/learn/goal_net.hpp>
@@ -98,7 +99,12 @@ void GoalNetConfig::validate(const std::string& source) const {
     if (unet_widths.size() != 5) fail("unet_widths", "must hold 5 channel counts (5 levels)");
     for (int w : unet_widths)
       if (w < 1 || w > 2048) fail("unet_widths", "each must be in [1, 2048]");
-    if (classes.size() > 30) fail("classes", "at most 30 (class i is map channel i)");
+    // The network reads class i's evidence from map channel i: the fixed channels' order.
+    const auto& fixed = fixed_map_classes();
+    if (classes.size() > fixed.size() || !std::equal(classes.begin(), classes.end(), fixed.begin()))
+      fail("classes",
+           "must be the first entries of the map's fixed channels (class i is map "
+           "channel i: chair, potted plant, couch, ...)");
   }
   if (norm != "batch" && norm != "group") fail("norm", "must be \"batch\" or \"group\"");
   if (hidden < 1 || hidden > 8192) fail("hidden", "must be in [1, 8192]");

@@ -1,6 +1,6 @@
 // Goal selector "network" (BEyond's learned goal prediction, goal_net.hpp): every step (or every
-// `every` steps) the goal network predicts the goal from the agent's semantic map, the target
-// class and the heading. See lib/learn/README.md.
+// `every` steps) the goal network predicts the goal from the agent's semantic map (and, for the
+// heatmap head, its occupancy map), the target class and the heading. See lib/learn/README.md.
 #include <beyond/agents/registry.hpp>
 #include <beyond/agents/roles.hpp>
 #include <beyond/core/error.hpp>
@@ -90,11 +90,12 @@ class NetworkSelector : public GoalSelector {
     if (map->size() != nc.map_size ||
         std::abs(map->geometry().resolution - nc.map_resolution) > 1e-9 ||
         map->channels() != want_channels)
-      throw UsageError("goal selector \"network\": model " + config_.model + " takes a " +
-                       std::to_string(nc.map_size) + "-cell map at " +
-                       std::to_string(nc.map_resolution) + " m, the pipeline's map has " +
-                       std::to_string(map->size()) + " cells at " +
-                       std::to_string(map->geometry().resolution) + " m");
+      throw UsageError(
+          "goal selector \"network\": model " + config_.model + " takes a " +
+          std::to_string(nc.map_size) + "-cell map at " + std::to_string(nc.map_resolution) +
+          " m with " + std::to_string(want_channels) + " channels, the pipeline's map has " +
+          std::to_string(map->size()) + " cells at " + std::to_string(map->geometry().resolution) +
+          " m with " + std::to_string(map->channels()));
     GoalChoice out;
     out.target = true;
     const int t = ctx.obs->step;

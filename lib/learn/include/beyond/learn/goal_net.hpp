@@ -60,7 +60,9 @@ struct GoalNetConfig {
       32;  ///< input channels: 30 semantic + heading + trail, or 30 + free, obstacle, trail
   std::string input = "semantic";   ///< "semantic" (the map) or "semantic+occupancy" (see above)
   std::string head = "regression";  ///< "regression" (the thesis) or "heatmap" (ours)
-  std::vector<int> unet_widths = {24, 24, 48, 64, 96};        ///< heatmap: the five levels' widths
+  /// heatmap: the widths of the stem (input_size / 2) and of the four levels (input_size / 2 to
+  /// input_size / 16); the last decoder level has 8 channels, then one logit per cell.
+  std::vector<int> unet_widths = {24, 24, 48, 64, 96};
   std::vector<int> widths = {32, 64, 128, 256, 128, 64, 32};  ///< 7 entries: 6 blocks
   std::string norm = "group";        ///< "batch" (thesis) or "group" (8 groups, small batches)
   bool separable = false;            ///< depthwise-separable 3x3 convolutions
