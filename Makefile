@@ -88,7 +88,7 @@ demo: build
 	$(BEYOND) report --runs runs/demo --out reports/demo --thresholds reports/demo-thresholds.json
 	@echo "report: reports/demo/index.html"
 
-# The shipped models (models/*, each with model.json and its sha256), trained here from scratch on
+# The shipped models (models/*, each with model.pt.json and its sha256), trained here from scratch on
 # houses of their own, made as the demo's (DEMO_HOUSES; train split, another seed than the
 # demo's: never the test houses). Long:
 # about an hour on 2 cores. `make demo` and CI never train; they use the committed models.

@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
         cur += *p;
       }
     }
-  } else if (fs::exists(fs::path(BEYOND_SOURCE_DIR) / "models/goalnet-small/model.json", ec)) {
+  } else if (fs::exists(fs::path(BEYOND_SOURCE_DIR) / "models/goalnet-small/model.pt.json", ec)) {
     names.push_back("beyond");
   }
   for (const std::string& name : names) {

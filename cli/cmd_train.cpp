@@ -65,7 +65,7 @@ beyond::cli::Runner setup(CLI::App& sub) {
       ->required();
   g->add_option("--scenes-dir", o->scenes_dir, "Folder scene_ids are relative to")
       ->capture_default_str();
-  g->add_option("--out", o->out, "Model folder: model.pt, model.json, train_log.jsonl, loss.png")
+  g->add_option("--out", o->out, "Model folder: model.pt, model.pt.json, train_log.jsonl, loss.png")
       ->required();
   g->add_option("--config", o->train.config,
                 "thesis (512 input, BatchNorm), small (ours, shipped: the heatmap head on 128), "

@@ -194,7 +194,7 @@ def results():
 def model_cards():
     weights = b"beyond fuzz weights\n"  # model_card.cpp's fixed model.pt
     sha = hashlib.sha256(weights).hexdigest()
-    for path in sorted(glob.glob(os.path.join(ROOT, "models", "*", "model.json"))):
+    for path in sorted(glob.glob(os.path.join(ROOT, "models", "*", "model.pt.json"))):
         card = json.loads(read(path))
         card["sha256"] = sha
         card.pop("log", None)

@@ -1,4 +1,4 @@
-/// Fuzz target: a model card (MODEL_DIR/model.json beside a fixed model.pt) as the learned
+/// Fuzz target: a model card (MODEL_DIR/model.pt.json beside a fixed model.pt) as the learned
 /// modules read it before loading weights: the card checks, then the goal-net or potential-net
 /// config it holds, whose to_json reads back to the same config.
 #include <beyond/learn/goal_net.hpp>
@@ -16,7 +16,7 @@ constexpr std::string_view kWeights = "beyond fuzz weights\n";
 template <class Config>
 void read_config(const fs::path& dir, const std::string& kind) {
   const json card = read_model_card(dir, kind);
-  const Config config = Config::from_json(card["config"], "model.json");
+  const Config config = Config::from_json(card["config"], "model.pt.json");
   const json written = config.to_json();
   Config again;
   fuzz::require(fuzz::accepts([&] { again = Config::from_json(written, "round trip"); }),
@@ -28,7 +28,7 @@ void read_config(const fs::path& dir, const std::string& kind) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const fs::path dir = fuzz::write_input("model/model.pt", kWeights).parent_path();
-  fuzz::write_input("model/model.json", fuzz::as_text(data, size));
+  fuzz::write_input("model/model.pt.json", fuzz::as_text(data, size));
   fuzz::accepts([&] { read_config<GoalNetConfig>(dir, "goal-net"); });
   fuzz::accepts([&] { read_config<PotentialNetConfig>(dir, "potential-net"); });
   return 0;

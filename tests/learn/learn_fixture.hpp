@@ -1,5 +1,6 @@
 #pragma once
 // The learn tests' fixture: a small generated house with episodes, and tiny training options.
+#include <beyond/learn/model_card.hpp>
 #include <beyond/learn/train_goal_net.hpp>
 #include <beyond/scene/io.hpp>
 #include <beyond/scene/procgen.hpp>

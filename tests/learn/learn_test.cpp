@@ -85,7 +85,7 @@ TEST(GoalNet, HeatmapHeadPredictsTheCellOfItsHighestLogitFromTheTargetChannel) {
   net.save(dir);
   GoalNet back = GoalNet::load(dir);
   EXPECT_EQ(back.flat_parameters(), net.flat_parameters());
-  EXPECT_EQ(read_json(dir / "model.json")["config"]["head"], "heatmap");
+  EXPECT_EQ(read_json(dir / kModelCardName)["config"]["head"], "heatmap");
   MapInput in;
   in.channels = c.channels;
   in.size = c.input_size;
@@ -183,13 +183,13 @@ TEST(GoalNet, SaveThenLoadPredictsIdenticallyAndChecksTheCard) {
   EXPECT_LE(a.x(), 1.0);
   EXPECT_EQ(back.class_index("bed"), 3);
   EXPECT_EQ(back.class_index("piano"), 8);  // the "unseen class" row
-  const json card = read_json(dir / "model.json");
+  const json card = read_json(dir / kModelCardName);
   EXPECT_EQ(card["sha256"], sha256_file(dir / "model.pt"));
   EXPECT_EQ(card["note"], "test");
   // A model written when cards were named card.json still loads.
-  fs::rename(dir / "model.json", dir / "card.json");
+  fs::rename(dir / kModelCardName, dir / "card.json");
   EXPECT_EQ(GoalNet::load(dir).flat_parameters(), net.flat_parameters());
-  fs::rename(dir / "card.json", dir / "model.json");
+  fs::rename(dir / "card.json", dir / kModelCardName);
   // A wrong input size, a changed weight file, a missing card: clear errors.
   MapInput wrong = in;
   wrong.size = 8;
@@ -209,7 +209,7 @@ TEST(GoalNet, SaveThenLoadPredictsIdenticallyAndChecksTheCard) {
   for (const char* field : {"kind", "sha256"}) {
     json bad = card;
     bad[field] = 1386.35;
-    write_file_atomic(dir / "model.json", bad.dump());
+    write_file_atomic(dir / kModelCardName, bad.dump());
     try {
       GoalNet::load(dir);
       ADD_FAILURE() << "a card with a numeric " << field << " loaded";
@@ -229,7 +229,7 @@ std::pair<GoalNetTrainResult, double> overfit(const std::string& out, const std:
   const auto log = read_log(o.out / "train_log.jsonl");
   EXPECT_GE(log.size(), 10u);
   EXPECT_GT(r.train_samples, 10u);
-  const json card = read_json(o.out / "model.json");
+  const json card = read_json(o.out / kModelCardName);
   EXPECT_EQ(card["steps"], 300);
   EXPECT_EQ(card["config"]["name"], config);
   EXPECT_EQ(card["sha256"], sha256_file(o.out / "model.pt"));
@@ -254,7 +254,7 @@ TEST(GoalNetTraining, TinyHeatmapConfigOverfitsAFewEpisodes) {
   EXPECT_LT(r.loss, first - 0.5);
   EXPECT_LT(r.loss, 3.2) << "first " << first;
   const fs::path dir = fixture().dir / "models" / "overfit_heatmap";
-  EXPECT_TRUE(read_json(dir / "model.json")["validation"].contains("cross_entropy"));
+  EXPECT_TRUE(read_json(dir / kModelCardName)["validation"].contains("cross_entropy"));
   // The decoded goal (the highest logit's cell, through the class's own channel) is the memorised
   // target's cell: on the training samples, within one cell on average.
   const GoalNet net = GoalNet::load(dir);
@@ -282,7 +282,7 @@ TEST(GoalNetTraining, OneThreadSameSeedGivesIdenticalWeightsThroughDaggerRounds)
   train_goal_net(a);
   train_goal_net(b);
   EXPECT_EQ(GoalNet::load(a.out).flat_parameters(), GoalNet::load(b.out).flat_parameters());
-  const json card = read_json(a.out / "model.json");
+  const json card = read_json(a.out / kModelCardName);
   ASSERT_EQ(card["data"]["rounds"].size(), 2u);
   EXPECT_EQ(card["data"]["rounds"][1]["beta"], 0.5);
   // Without --resume a non-empty output is refused.
@@ -329,7 +329,7 @@ TEST(GoalNetTraining, KilledThenResumedEqualsUninterrupted) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   ASSERT_TRUE(cut) << "the run ended before its step-50 checkpoint could be seen";
-  EXPECT_FALSE(fs::exists(out / "model.json"));
+  EXPECT_FALSE(fs::exists(out / kModelCardName));
   const fs::path work = cli_work("beyond_learn_resume");
   const CliResult r = run_beyond(args + " --resume", work);
   ASSERT_EQ(r.rc, 0) << r.err;

@@ -188,7 +188,7 @@ TEST(PotentialNetTraining, TinyConfigLearnsSaveLoadIsIdenticalAndCardsAreChecked
   const double first = log.front()["loss"].get<double>();
   // Stated value: in 200 steps the masked MSE falls below a third of the first interval's.
   EXPECT_LT(r.loss, first / 3.0) << "first " << first << ", last " << r.loss;
-  const json card = read_json(o.out / "model.json");
+  const json card = read_json(o.out / kModelCardName);
   EXPECT_EQ(card["kind"], "potential-net");
   EXPECT_EQ(card["sha256"], sha256_file(o.out / "model.pt"));
   // Save -> load predicts identically.

@@ -1,4 +1,4 @@
-// The committed models (models/*/model.json + model.pt): each file matches its card's sha256,
+// The committed models (models/*/model.pt.json + model.pt): each file matches its card's sha256,
 // loads, and predicts inside the map (goal-net) or in [0, 1] (potential-net). `make models` makes
 // them; nothing here trains.
 #include <beyond/learn/goal_net.hpp>
@@ -12,11 +12,11 @@ using namespace beyond;
 
 TEST(ShippedModels, EachMatchesItsCardLoadsAndPredictsInsideTheMap) {
   const fs::path models = fs::path(BEYOND_SOURCE_DIR) / "models";
-  ASSERT_TRUE(fs::is_regular_file(models / "goalnet-small" / "model.json"))
+  ASSERT_TRUE(fs::is_regular_file(models / "goalnet-small" / "model.pt.json"))
       << "the shipped goal network is missing (make models)";
   int checked = 0;
   for (const auto& entry : fs::directory_iterator(models)) {
-    const fs::path card_path = entry.path() / "model.json";
+    const fs::path card_path = entry.path() / "model.pt.json";
     if (!fs::is_regular_file(card_path)) continue;
     const json card = read_json(card_path);
     SCOPED_TRACE(entry.path().string());

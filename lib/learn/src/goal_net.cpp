@@ -107,8 +107,12 @@ torch::Tensor GoalNetModuleImpl::heatmap_forward(const torch::Tensor& map, const
 
 torch::Tensor GoalNetModuleImpl::uv(const torch::Tensor& map, const torch::Tensor& yaw,
                                     const torch::Tensor& cls) {
-  if (!heatmap) return forward(map, yaw, cls);
-  const auto best = forward(map, yaw, cls).argmax(1);
+  const auto out = forward(map, yaw, cls);
+  return heatmap ? cell_uv(out) : out;
+}
+
+torch::Tensor GoalNetModuleImpl::cell_uv(const torch::Tensor& logits) const {
+  const auto best = logits.argmax(1);
   const auto col = best.remainder(size).to(torch::kFloat32);
   const auto row = best.div(size, "floor").to(torch::kFloat32);
   return torch::stack({(col + 0.5) / size, (row + 0.5) / size}, 1);
@@ -238,15 +242,18 @@ void save_model_files(const fs::path& model_dir, const std::string& kind, const 
   c["kind"] = kind;
   c["model_file"] = "model.pt";
   c["sha256"] = sha;
-  write_json(model_dir / "model.json", c);
+  write_json(model_dir / kModelCardName, c);
   std::error_code ec;
-  fs::remove(model_dir / "card.json", ec);  // a card under its old name would shadow nothing
+  for (const char* old : {"model.json", "card.json"})  // the card's earlier names
+    fs::remove(model_dir / old, ec);
 }
 
 fs::path model_card_path(const fs::path& model_dir) {
-  const fs::path card = model_dir / "model.json";
-  const fs::path old = model_dir / "card.json";
-  return !fs::exists(card) && fs::is_regular_file(old) ? old : card;
+  const fs::path card = model_dir / kModelCardName;
+  if (fs::exists(card)) return card;
+  for (const char* old : {"model.json", "card.json"})
+    if (fs::is_regular_file(model_dir / old)) return model_dir / old;
+  return card;
 }
 
 json read_model_card(const fs::path& model_dir, const std::string& kind) {
@@ -254,7 +261,7 @@ json read_model_card(const fs::path& model_dir, const std::string& kind) {
   const fs::path model = model_dir / "model.pt";
   if (!fs::is_regular_file(card_path))
     throw InputError(card_path.string(), "",
-                     "no model card (a model directory holds model.json "
+                     "no model card (a model directory holds model.pt.json "
                      "and model.pt)");
   const json card = read_json(card_path);
   const JsonField fields(card, card_path.string());

@@ -29,6 +29,9 @@ struct GoalNetModuleImpl : torch::nn::Module {
   /// The goal (u, v) [B, 2]: forward() for "regression", the highest logit's cell centre for
   /// "heatmap".
   torch::Tensor uv(const torch::Tensor& map, const torch::Tensor& yaw, const torch::Tensor& cls);
+  /// The heatmap head's goal (u, v) [B, 2] from its logits [B, S * S]: the highest one's cell
+  /// centre.
+  torch::Tensor cell_uv(const torch::Tensor& logits) const;
 
   bool heatmap = false;
   int64_t classes = 0, size = 0;
@@ -59,7 +62,7 @@ void pin_torch_threads_here();
 std::string first_line(const std::string& s);
 
 /// A model directory's files: model.pt written by `write_weights` (to a temporary name, then
-/// renamed) and model.json = `card` + format, kind, model_file and the sha256 of model.pt.
+/// renamed) and model.pt.json = `card` + format, kind, model_file and the sha256 of model.pt.
 void save_model_files(const fs::path& model_dir, const std::string& kind, const json& card,
                       const std::function<void(const fs::path&)>& write_weights);
 /// `read_weights`(MODEL_DIR/model.pt); a torch error becomes an InputError naming the file.

@@ -84,12 +84,16 @@ torch::Tensor heatmap_target(const torch::Tensor& target_uv, int size) {
   return out;
 }
 
-/// The training loss of a batch: MSE of (u, v) for the regression head, the cross-entropy against
-/// heatmap_target for the heatmap head.
-torch::Tensor batch_loss(GoalNetModule& net, const GoalNetConfig& c, const Batch& b) {
-  const auto out = net->forward(b.map, b.yaw, b.cls);
+/// The training loss of a batch from the network's output: MSE of (u, v) for the regression head,
+/// the cross-entropy against heatmap_target for the heatmap head.
+torch::Tensor output_loss(const torch::Tensor& out, const GoalNetConfig& c, const Batch& b) {
   if (!c.heatmap()) return torch::mse_loss(out, b.target);
   return -(heatmap_target(b.target, c.input_size) * torch::log_softmax(out, 1)).sum(1).mean();
+}
+
+/// output_loss of the batch's forward pass.
+torch::Tensor batch_loss(GoalNetModule& net, const GoalNetConfig& c, const Batch& b) {
+  return output_loss(net->forward(b.map, b.yaw, b.cls), c, b);
 }
 
 std::unique_ptr<torch::optim::Optimizer> make_optimizer(GoalNetModule& net, const GoalNetConfig& c,
@@ -112,9 +116,10 @@ std::pair<double, double> evaluate_goal_net(GoalNet& gn, const std::vector<GoalS
     std::vector<size_t> idx;
     for (size_t j = i; j < std::min(samples.size(), i + 32); ++j) idx.push_back(j);
     const Batch b = make_batch(samples, idx, c);
-    const auto d = im.net->uv(b.map, b.yaw, b.cls) - b.target;
+    const auto out = im.net->forward(b.map, b.yaw, b.cls);  // once for the loss and the goal
+    const auto d = (c.heatmap() ? im.net->cell_uv(out) : out) - b.target;
     if (c.heatmap())
-      se += batch_loss(im.net, c, b).item<double>() * static_cast<double>(idx.size());
+      se += output_loss(out, c, b).item<double>() * static_cast<double>(idx.size());
     else
       se += d.pow(2).sum().item<double>() / 2.0;
     err += d.pow(2).sum(1).sqrt().sum().item<double>();

@@ -164,6 +164,141 @@ void OccupancyMap::mark_footprint(const MapPose& pose) {
   if (g.inside(self)) set_free(g.index(self));
 }
 
+namespace {
+
+/// The horizontal spread of the used points around the heading (forward (fx, fz), right (rx, rz)
+/// from the camera at (camx, camz)): umax = the largest |tan| of their angle when every one is
+/// within +-84 degrees of the heading (use_tan), else use_tan = false.
+void view_spread(const PointCloud& cloud, int stride, float camx, float camz, float fx, float fz,
+                 float rx, float rz, bool& use_tan, float& umax) {
+  const int w = cloud.width, hgt = cloud.height;
+  use_tan = true;
+  umax = 0.f;
+  auto scan = [&](const MapPoint& p) {
+    const float vx = p.x - camx, vz = p.z - camz;
+    const float fwd = vx * fx + vz * fz, lat = vx * rx + vz * rz;
+    if (vx * vx + vz * vz < 1e-12f) return true;  // straight up or down: no direction
+    if (fwd <= 0.1f * std::fabs(lat) || fwd <= 1e-6f) {
+      use_tan = false;
+      return false;
+    }
+    umax = std::max(umax, std::fabs(lat / fwd));
+    return true;
+  };
+  if (w * hgt == static_cast<int>(cloud.points.size()) && w > 0 && hgt > 0) {
+    const int last_c = ((w - 1) / stride) * stride, last_r = ((hgt - 1) / stride) * stride;
+    auto pt = [&](int r, int c) -> const MapPoint& {
+      return cloud.points[static_cast<size_t>(r) * static_cast<size_t>(w) + static_cast<size_t>(c)];
+    };
+    for (int r = 0; r < hgt && use_tan; r += stride) scan(pt(r, 0)) && scan(pt(r, last_c));
+    for (int c = 0; c < w && use_tan; c += stride) scan(pt(0, c)) && scan(pt(last_r, c));
+  } else {  // not an image (then every point is used): all of them, in order
+    for (const MapPoint& p : cloud.points)
+      if (!scan(p)) break;
+  }
+}
+
+}  // namespace
+
+/// Per bin, the free distance (metres; -1 = no point in the bin): half a cell short of the
+/// nearest obstacle point, else the farthest seen point; empty bins between two filled ones take
+/// the smaller of their nearest filled neighbours. Written over bin_seen_.
+void OccupancyMap::free_distances(int bins) {
+  const GridGeometry& g = config_.grid;
+  const float step = 0.5f * static_cast<float>(g.resolution);
+  for (size_t b = 0; b < static_cast<size_t>(bins); ++b) {
+    const float obst = bin_obstacle_[b];
+    bin_seen_[b] = std::isfinite(obst)   ? std::max(0.f, std::sqrt(obst) - step)
+                   : bin_seen_[b] >= 0.f ? std::sqrt(bin_seen_[b])
+                                         : -1.f;
+  }
+  // Empty bins between two filled ones take the smaller of their nearest filled neighbours.
+  {
+    int left = -1;
+    for (int b = 0; b < bins; ++b) {
+      if (bin_seen_[static_cast<size_t>(b)] < 0.f) continue;
+      if (left >= 0 && b > left + 1) {
+        const float d =
+            std::min(bin_seen_[static_cast<size_t>(left)], bin_seen_[static_cast<size_t>(b)]);
+        for (int e = left + 1; e < b; ++e) bin_seen_[static_cast<size_t>(e)] = d;
+      }
+      left = b;
+    }
+  }
+}
+
+/// Marks free the unknown cells along each bin's ray, up to its free distance (max_range at most).
+void OccupancyMap::cast_free_rays(const FreeRayFan& fan) {
+  const GridGeometry& g = config_.grid;
+  const float inv_res = static_cast<float>(1.0 / g.resolution);
+  const int half = g.half(), size = g.size;
+  const float step = 0.5f * static_cast<float>(g.resolution);
+  const float camx = fan.camx, camz = fan.camz, fx = fan.fx, fz = fan.fz, rx = fan.rx, rz = fan.rz;
+  const float umax = fan.umax, bin_scale = fan.bin_scale;
+  const int bins = fan.bins;
+  const bool use_tan = fan.use_tan;
+  // Free rays: half-cell steps, so most steps repeat the last cell, which is then skipped (a cell
+  // set free stays free). The touched bounds are kept in locals and written back after.
+  {
+    const float max_range = static_cast<float>(config_.max_range);
+    uint8_t* grid = cells_.data();
+    int rmin = row_min_, rmax = row_max_, cmin = col_min_, cmax = col_max_;
+    for (int b = 0; b < bins; ++b) {
+      const float d = std::min(bin_seen_[static_cast<size_t>(b)], max_range);
+      if (!(d > 0.f)) continue;
+      const float u = (static_cast<float>(b) + 0.5f) / bin_scale;
+      float dfx, dlat;
+      if (use_tan) {
+        const float t = u - umax;
+        const float inv = 1.f / std::sqrt(1.f + t * t);
+        dfx = inv;
+        dlat = t * inv;
+      } else {
+        const float a = u - static_cast<float>(M_PI);
+        dfx = std::cos(a);
+        dlat = std::sin(a);
+      }
+      const float dx = dfx * fx + dlat * rx, dz = dfx * fz + dlat * rz;
+      const int n = static_cast<int>(d / step);
+      for (int i = 0; i <= n; ++i) {
+        const float s = std::min(d, static_cast<float>(i) * step);
+        const float x = camx + s * dx, z = camz + s * dz;
+        const int col = floor_to_int(x * inv_res + 0.5f) + half;
+        const int row = floor_to_int(z * inv_res + 0.5f) + half;
+        if (row < 0 || col < 0 || row >= size || col >= size) break;
+        const size_t idx =
+            static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col);
+        if (grid[idx] != kUnknown) continue;  // also a cell this ray has just set
+        grid[idx] = kFree;
+        rmin = std::min(rmin, row);
+        rmax = std::max(rmax, row);
+        cmin = std::min(cmin, col);
+        cmax = std::max(cmax, col);
+      }
+    }
+    row_min_ = rmin;
+    row_max_ = rmax;
+    col_min_ = cmin;
+    col_max_ = cmax;
+  }
+}
+
+/// Cells with at least min_obstacle_points obstacle points this frame become obstacles; the hit
+/// counts are cleared.
+void OccupancyMap::mark_obstacles() {
+  const GridGeometry& g = config_.grid;
+  const uint16_t min_pts = static_cast<uint16_t>(config_.min_obstacle_points);
+  for (uint32_t idx : hit_list_) {
+    if (hits_[idx] >= min_pts) {
+      cells_[idx] = kObstacle;
+      const Cell c = g.cell_at(idx);
+      touch(c.row, c.col);
+    }
+    hits_[idx] = 0;
+  }
+  hit_list_.clear();
+}
+
 void OccupancyMap::update(const PointCloud& cloud) {
   const GridGeometry& g = config_.grid;
   const size_t cells = g.num_cells();
@@ -196,28 +331,7 @@ void OccupancyMap::update(const PointCloud& cloud) {
   // the extreme directions are on the image border: scanning the used border pixels is enough.
   bool use_tan = true;
   float umax = 0.f;
-  auto scan = [&](const MapPoint& p) {
-    const float vx = p.x - camx, vz = p.z - camz;
-    const float fwd = vx * fx + vz * fz, lat = vx * rx + vz * rz;
-    if (vx * vx + vz * vz < 1e-12f) return true;  // straight up or down: no direction
-    if (fwd <= 0.1f * std::fabs(lat) || fwd <= 1e-6f) {
-      use_tan = false;
-      return false;
-    }
-    umax = std::max(umax, std::fabs(lat / fwd));
-    return true;
-  };
-  if (w * hgt == static_cast<int>(cloud.points.size()) && w > 0 && hgt > 0) {
-    const int last_c = ((w - 1) / stride) * stride, last_r = ((hgt - 1) / stride) * stride;
-    auto pt = [&](int r, int c) -> const MapPoint& {
-      return cloud.points[static_cast<size_t>(r) * static_cast<size_t>(w) + static_cast<size_t>(c)];
-    };
-    for (int r = 0; r < hgt && use_tan; r += stride) scan(pt(r, 0)) && scan(pt(r, last_c));
-    for (int c = 0; c < w && use_tan; c += stride) scan(pt(0, c)) && scan(pt(last_r, c));
-  } else {  // not an image (then every point is used): all of them, in order
-    for (const MapPoint& p : cloud.points)
-      if (!scan(p)) break;
-  }
+  view_spread(cloud, stride, camx, camz, fx, fz, rx, rz, use_tan, umax);
   // Enough bins that neighbouring rays are at most ~0.75 cells apart at max_range, and at least
   // one per used image column; bins no used column falls in take their neighbours' distance.
   const double span = use_tan ? 2.0 * std::atan(static_cast<double>(umax)) : 2.0 * M_PI;
@@ -284,84 +398,9 @@ void OccupancyMap::update(const PointCloud& cloud) {
     }
   }
 
-  // Free distance per bin (metres; -1 = no point in the bin), reusing bin_seen_.
-  const float step = 0.5f * static_cast<float>(g.resolution);
-  for (size_t b = 0; b < static_cast<size_t>(bins); ++b) {
-    const float obst = bin_obstacle_[b];
-    bin_seen_[b] = std::isfinite(obst)   ? std::max(0.f, std::sqrt(obst) - step)
-                   : bin_seen_[b] >= 0.f ? std::sqrt(bin_seen_[b])
-                                         : -1.f;
-  }
-  // Empty bins between two filled ones take the smaller of their nearest filled neighbours.
-  {
-    int left = -1;
-    for (int b = 0; b < bins; ++b) {
-      if (bin_seen_[static_cast<size_t>(b)] < 0.f) continue;
-      if (left >= 0 && b > left + 1) {
-        const float d =
-            std::min(bin_seen_[static_cast<size_t>(left)], bin_seen_[static_cast<size_t>(b)]);
-        for (int e = left + 1; e < b; ++e) bin_seen_[static_cast<size_t>(e)] = d;
-      }
-      left = b;
-    }
-  }
-  // Free rays: half-cell steps, so most steps repeat the last cell, which is then skipped (a cell
-  // set free stays free). The touched bounds are kept in locals and written back after.
-  {
-    const float max_range = static_cast<float>(config_.max_range);
-    uint8_t* grid = cells_.data();
-    int rmin = row_min_, rmax = row_max_, cmin = col_min_, cmax = col_max_;
-    for (int b = 0; b < bins; ++b) {
-      const float d = std::min(bin_seen_[static_cast<size_t>(b)], max_range);
-      if (!(d > 0.f)) continue;
-      const float u = (static_cast<float>(b) + 0.5f) / bin_scale;
-      float dfx, dlat;
-      if (use_tan) {
-        const float t = u - umax;
-        const float inv = 1.f / std::sqrt(1.f + t * t);
-        dfx = inv;
-        dlat = t * inv;
-      } else {
-        const float a = u - static_cast<float>(M_PI);
-        dfx = std::cos(a);
-        dlat = std::sin(a);
-      }
-      const float dx = dfx * fx + dlat * rx, dz = dfx * fz + dlat * rz;
-      const int n = static_cast<int>(d / step);
-      for (int i = 0; i <= n; ++i) {
-        const float s = std::min(d, static_cast<float>(i) * step);
-        const float x = camx + s * dx, z = camz + s * dz;
-        const int col = floor_to_int(x * inv_res + 0.5f) + half;
-        const int row = floor_to_int(z * inv_res + 0.5f) + half;
-        if (row < 0 || col < 0 || row >= size || col >= size) break;
-        const size_t idx =
-            static_cast<size_t>(row) * static_cast<size_t>(size) + static_cast<size_t>(col);
-        if (grid[idx] != kUnknown) continue;  // also a cell this ray has just set
-        grid[idx] = kFree;
-        rmin = std::min(rmin, row);
-        rmax = std::max(rmax, row);
-        cmin = std::min(cmin, col);
-        cmax = std::max(cmax, col);
-      }
-    }
-    row_min_ = rmin;
-    row_max_ = rmax;
-    col_min_ = cmin;
-    col_max_ = cmax;
-  }
-
-  // Obstacles.
-  const uint16_t min_pts = static_cast<uint16_t>(config_.min_obstacle_points);
-  for (uint32_t idx : hit_list_) {
-    if (hits_[idx] >= min_pts) {
-      cells_[idx] = kObstacle;
-      const Cell c = g.cell_at(idx);
-      touch(c.row, c.col);
-    }
-    hits_[idx] = 0;
-  }
-  hit_list_.clear();
-
+  free_distances(bins);
+  cast_free_rays(FreeRayFan{camx, camz, fx, fz, rx, rz, umax, bin_scale, bins, use_tan});
+  mark_obstacles();
   mark_footprint(pose);
 }
 

@@ -69,30 +69,16 @@ struct RefinedMesh {
   std::vector<int> source_vertex;  // per source: its vertex, -1 when unlocated
 };
 
-/// Inserts the located sources into the mesh as vertices, so that CGAL only ever sees vertex
-/// sources. Why: CGAL 5.5 roots a source inside a face (or on an edge) as cones whose entry edge
-/// is an edge of that face, and settles which cone keeps the angle at the opposite vertex by the
-/// "one angle, one split" rule: the cone farther from the vertex loses the side of the closer
-/// cone's ray. The rule assumes both cones enter the face through that edge; a face source lies
-/// inside the face, so the losing cone (another source in the same face, or a window of another
-/// source entering the face) loses points it is in fact the closest to, and the field there is
-/// too long (issue 19: +0.081 m on a 5.7 m episode of the demo house). Vertex sources and the
-/// pseudo-sources at saddle and border vertices sit on the entry edge, where the rule is exact.
-///
-/// A source within kSourceSnap of a vertex becomes that vertex; within kSourceSnap of an edge, a
-/// point on the edge (both faces beside it are split there); otherwise a point inside its face.
-/// Each face that receives points is replaced by the Delaunay triangulation of its corners and
-/// points in its own plane (exact constructions, so points on an edge stay exactly on it and no
-/// flat triangle appears); orientation is kept.
-RefinedMesh refine_with_sources(const std::vector<Vec3d>& pos,
-                                const std::vector<std::array<int, 3>>& tris,
-                                const std::vector<std::optional<MeshLocation>>& locs) {
-  RefinedMesh r;
-  r.positions = pos;
-  r.source_vertex.assign(locs.size(), -1);
-  // Undirected edge (lo, hi) -> (parameter from lo, source) and face -> (weights, source).
-  std::map<std::pair<int, int>, std::vector<std::pair<double, int>>> on_edge;
-  std::map<int, std::vector<std::pair<Vec3d, int>>> in_face;
+/// Undirected edge (lo, hi) -> (parameter from lo, source or vertex), ascending.
+using EdgePoints = std::map<std::pair<int, int>, std::vector<std::pair<double, int>>>;
+/// Face -> (barycentric weights, source).
+using FacePoints = std::map<int, std::vector<std::pair<Vec3d, int>>>;
+
+/// Puts each located source on a vertex (r.source_vertex), an edge (on_edge) or inside its face
+/// (in_face), by kSourceSnap.
+void place_sources(const std::vector<Vec3d>& pos, const std::vector<std::array<int, 3>>& tris,
+                   const std::vector<std::optional<MeshLocation>>& locs, RefinedMesh& r,
+                   EdgePoints& on_edge, FacePoints& in_face) {
   for (std::size_t i = 0; i < locs.size(); ++i) {
     if (!locs[i]) continue;
     const std::array<int, 3>& t = tris[static_cast<std::size_t>(locs[i]->triangle)];
@@ -134,9 +120,12 @@ RefinedMesh refine_with_sources(const std::vector<Vec3d>& pos,
     }
     in_face[locs[i]->triangle].emplace_back(w, static_cast<int>(i));
   }
+}
 
-  // New vertices on edges, merged where closer than kSourceSnap (sorted by parameter).
-  std::map<std::pair<int, int>, std::vector<std::pair<double, int>>> edge_vertices;
+/// New vertices on edges (appended to r.positions), merged where closer than kSourceSnap; the
+/// sources on edges get theirs in r.source_vertex. Sorts on_edge's lists.
+EdgePoints edge_vertices_of(const std::vector<Vec3d>& pos, EdgePoints& on_edge, RefinedMesh& r) {
+  EdgePoints edge_vertices;
   for (auto& [key, pts] : on_edge) {
     std::sort(pts.begin(), pts.end());
     const Vec3d a = pos[key.first], b = pos[key.second];
@@ -154,6 +143,34 @@ RefinedMesh refine_with_sources(const std::vector<Vec3d>& pos,
       r.source_vertex[static_cast<std::size_t>(src)] = out.back().second;
     }
   }
+  return edge_vertices;
+}
+
+/// Inserts the located sources into the mesh as vertices, so that CGAL only ever sees vertex
+/// sources. Why: CGAL 5.5 roots a source inside a face (or on an edge) as cones whose entry edge
+/// is an edge of that face, and settles which cone keeps the angle at the opposite vertex by the
+/// "one angle, one split" rule: the cone farther from the vertex loses the side of the closer
+/// cone's ray. The rule assumes both cones enter the face through that edge; a face source lies
+/// inside the face, so the losing cone (another source in the same face, or a window of another
+/// source entering the face) loses points it is in fact the closest to, and the field there is
+/// too long (issue 19: +0.081 m on a 5.7 m episode of the demo house). Vertex sources and the
+/// pseudo-sources at saddle and border vertices sit on the entry edge, where the rule is exact.
+///
+/// A source within kSourceSnap of a vertex becomes that vertex; within kSourceSnap of an edge, a
+/// point on the edge (both faces beside it are split there); otherwise a point inside its face.
+/// Each face that receives points is replaced by the Delaunay triangulation of its corners and
+/// points in its own plane (exact constructions, so points on an edge stay exactly on it and no
+/// flat triangle appears); orientation is kept.
+RefinedMesh refine_with_sources(const std::vector<Vec3d>& pos,
+                                const std::vector<std::array<int, 3>>& tris,
+                                const std::vector<std::optional<MeshLocation>>& locs) {
+  RefinedMesh r;
+  r.positions = pos;
+  r.source_vertex.assign(locs.size(), -1);
+  EdgePoints on_edge;
+  FacePoints in_face;
+  place_sources(pos, tris, locs, r, on_edge, in_face);
+  const EdgePoints edge_vertices = edge_vertices_of(pos, on_edge, r);
 
   auto edge_points = [&](int a, int b) {  // vertices on edge a -> b, in that order, as (s, id)
     std::vector<std::pair<double, int>> out;

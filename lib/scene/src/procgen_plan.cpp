@@ -383,17 +383,13 @@ int pick_program_action(Rng& rng, const std::vector<ProgramOption>& opts, int le
 int add_to_program(Rng& rng, int action, std::vector<Recipe>& S, std::vector<Recipe>& N) {
   switch (action) {
     case 0:
-      N.push_back(bed_suite(rng, false, false));
-      return 1;
     case 1:
-      N.push_back(bed_suite(rng, true, false));
-      return 2;
     case 2:
-      N.push_back(bed_suite(rng, false, true));
-      return 2;
-    case 3:
-      N.push_back(bed_suite(rng, true, true));
-      return 3;
+    case 3: {  // a bedroom, with a bathroom (bit 0) and a closet (bit 1)
+      const bool bath = (action & 1) != 0, closet = (action & 2) != 0;
+      N.push_back(bed_suite(rng, bath, closet));
+      return 1 + static_cast<int>(bath) + static_cast<int>(closet);
+    }
     case 4:
       for (auto& r : N)
         if (r.front == "bedroom" && !r.suite()) {
@@ -554,6 +550,124 @@ std::string upper_storey_type(const std::string& type) {
   if (type == "garage") return "living room";
   return type;
 }
+/// The optional E column of a plan (a master suite, a garage or a family room, by one draw), at
+/// target_rooms >= 12; master and garage say which. False when the column does not fit.
+bool draw_east_column(Rng& rng, int target_rooms, int Dcol, int hz0, int hz1, bool& dining_done,
+                      Column& east, bool& master, bool& garage) {
+  const double e_roll = rng.uniform();
+  if (target_rooms < 12 || e_roll >= 0.65) return true;
+  ColumnKind kind;
+  int Ee, area;
+  if (e_roll < 0.35) {
+    kind = ColumnKind::kMaster;
+    Ee = irange(rng, 40, 50);
+    area = irange(rng, 1600, 2100);
+    master = true;
+  } else if (e_roll < 0.5) {
+    kind = ColumnKind::kGarage;
+    Ee = irange(rng, 52, 64);
+    area = irange(rng, 3000, 4200);
+    garage = true;
+  } else {
+    kind = ColumnKind::kFamily;
+    Ee = irange(rng, 44, 56);
+    area = irange(rng, 2200, 3200);
+  }
+  return make_column(rng, kind, Ee, Dcol, hz0, hz1, area, dining_done, east);
+}
+
+/// Shuffles the zones behind their fixed heads (the first s_fixed recipes of S: kitchen
+/// [+ dining]); with twin hallways the middle row M first takes rooms from the private row N
+/// until both are about as long.
+void shuffle_zones(Rng& rng, size_t s_fixed, bool twin, std::vector<Recipe>& S,
+                   std::vector<Recipe>& N, std::vector<Recipe>& M) {
+  for (size_t k = S.size(); k > s_fixed + 1; --k)
+    std::swap(S[k - 1], S[s_fixed + rng.below(k - s_fixed)]);
+  for (size_t k = N.size(); k > 1; --k) std::swap(N[k - 1], N[rng.below(k)]);
+  if (!twin) return;
+  while (N.size() > 1 && zone_length(M) + N.back().w <= zone_length(N) - N.back().w) {
+    M.push_back(N.back());
+    N.pop_back();
+  }
+  for (size_t k = M.size(); k > 1; --k) std::swap(M[k - 1], M[rng.below(k)]);
+}
+
+/// Appends a room to the plan; returns its index.
+int plan_add_room(Plan& plan, const std::string& type, IRect r, int parent, bool wide) {
+  plan.rooms.push_back({type, r, parent, wide});
+  return static_cast<int>(plan.rooms.size()) - 1;
+}
+
+/// A row of rooms along a hallway (index `hall`) from x: front edge at z = zfront, growing to -z
+/// (south) or +z, depth D. `connector` becomes the last hallway placed. False when a recipe does
+/// not fit the depth.
+bool plan_add_zone(Plan& plan, const std::vector<Recipe>& zone, int x, int zfront, bool south,
+                   int D, int hall, int& connector) {
+  for (const auto& rec : zone) {
+    const auto rooms = layout(rec, D);
+    if (rooms.empty()) return false;
+    int front = -1;
+    for (size_t k = 0; k < rooms.size(); ++k) {
+      const LocalRoom& lr = rooms[k];
+      IRect r;
+      r.x0 = x + lr.u0;
+      r.x1 = x + lr.u1;
+      if (south) {
+        r.z0 = zfront - lr.v1;
+        r.z1 = zfront - lr.v0;
+      } else {
+        r.z0 = zfront + lr.v0;
+        r.z1 = zfront + lr.v1;
+      }
+      const int id = plan_add_room(plan, lr.type, r, lr.parent < 0 ? hall : front, lr.wide);
+      if (k == 0) front = id;
+      if (lr.type == "hallway") connector = id;
+    }
+    x += rec.w;
+  }
+  return true;
+}
+
+/// Variety: mirrors and/or rotates the whole plan (three draws), then centres it on the origin.
+void mirror_and_centre_plan(Rng& rng, Plan& plan) {
+  IRect box = plan.rooms[0].r;
+  for (const auto& pr : plan.rooms) {
+    box.x0 = std::min(box.x0, pr.r.x0);
+    box.z0 = std::min(box.z0, pr.r.z0);
+    box.x1 = std::max(box.x1, pr.r.x1);
+    box.z1 = std::max(box.z1, pr.r.z1);
+  }
+  const bool flip_x = rng.bernoulli(0.5), flip_z = rng.bernoulli(0.5), swap_xz = rng.bernoulli(0.5);
+  const int cx = (box.x0 + box.x1) / 2, cz = (box.z0 + box.z1) / 2;
+  for (auto& pr : plan.rooms) {
+    IRect r{pr.r.x0 - cx, pr.r.z0 - cz, pr.r.x1 - cx, pr.r.z1 - cz};
+    if (flip_x) r = {-r.x1, r.z0, -r.x0, r.z1};
+    if (flip_z) r = {r.x0, -r.z1, r.x1, -r.z0};
+    if (swap_xz) r = {r.z0, r.x0, r.z1, r.x1};
+    pr.r = r;
+  }
+}
+
+/// Doors: the tree first (each room to its parent), then extra doors between rooms that share a
+/// wall, by extra_door_probability. False when a tree door does not fit.
+bool add_plan_doors(Rng& rng, const HouseSettings& s, Plan& plan) {
+  for (size_t i = 1; i < plan.rooms.size(); ++i) {
+    const PlanRoom& pr = plan.rooms[i];
+    const bool wide = pr.wide && public_room_type(plan.rooms[static_cast<size_t>(pr.parent)].type);
+    if (!add_door(rng, s, plan, static_cast<int>(i), pr.parent, wide, plan.doors)) return false;
+  }
+  for (size_t i = 0; i < plan.rooms.size(); ++i)
+    for (size_t j = i + 1; j < plan.rooms.size(); ++j) {
+      const double p = extra_door_probability(plan.rooms[i].type, plan.rooms[j].type);
+      if (p <= 0.0 || !shared_edge(plan.rooms[i].r, plan.rooms[j].r, nullptr)) continue;
+      bool linked = false;
+      for (const auto& d : plan.doors)
+        if (d.a == static_cast<int>(i) && d.b == static_cast<int>(j)) linked = true;
+      if (linked || !rng.bernoulli(p)) continue;
+      add_door(rng, s, plan, static_cast<int>(i), static_cast<int>(j), true, plan.doors);
+    }
+  return true;
+}
 }  // namespace
 
 bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan, bool upper) {
@@ -578,29 +692,9 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan, b
     return false;
   // Optional E column.
   Column east;
-  int Ee = 0;
   bool master = false, garage = false;
-  const double e_roll = rng.uniform();
-  if (target_rooms >= 12 && e_roll < 0.65) {
-    ColumnKind kind;
-    int area;
-    if (e_roll < 0.35) {
-      kind = ColumnKind::kMaster;
-      Ee = irange(rng, 40, 50);
-      area = irange(rng, 1600, 2100);
-      master = true;
-    } else if (e_roll < 0.5) {
-      kind = ColumnKind::kGarage;
-      Ee = irange(rng, 52, 64);
-      area = irange(rng, 3000, 4200);
-      garage = true;
-    } else {
-      kind = ColumnKind::kFamily;
-      Ee = irange(rng, 44, 56);
-      area = irange(rng, 2200, 3200);
-    }
-    if (!make_column(rng, kind, Ee, Dcol, hz0, hz1, area, dining_done, east)) return false;
-  }
+  if (!draw_east_column(rng, target_rooms, Dcol, hz0, hz1, dining_done, east, master, garage))
+    return false;
 
   // Zone program.
   std::vector<Recipe> S, N, M;
@@ -628,19 +722,7 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan, b
   for (const auto& r : N) used += r.rooms();
   if (used > target_rooms) return false;
   fill_program(rng, target_rooms - used, have_bedrooms, garage, S, N);
-  // Shuffle the zones behind their fixed heads (kitchen [+ dining] in S).
-  const size_t s_fixed = dining_done ? 1 : 2;
-  for (size_t k = S.size(); k > s_fixed + 1; --k)
-    std::swap(S[k - 1], S[s_fixed + rng.below(k - s_fixed)]);
-  for (size_t k = N.size(); k > 1; --k) std::swap(N[k - 1], N[rng.below(k)]);
-  if (twin) {
-    // The middle row takes rooms from the private row until both are about as long.
-    while (N.size() > 1 && zone_length(M) + N.back().w <= zone_length(N) - N.back().w) {
-      M.push_back(N.back());
-      N.pop_back();
-    }
-    for (size_t k = M.size(); k > 1; --k) std::swap(M[k - 1], M[rng.below(k)]);
-  }
+  shuffle_zones(rng, dining_done ? 1 : 2, twin, S, N, M);
   std::vector<Recipe>& across = twin ? M : N;  // the row sharing the first hallway with S
   balance(S, across);
   const int lenS = zone_length(S), lenA = zone_length(across);
@@ -651,48 +733,21 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan, b
   const int L = std::max(zone_length(S), zone_length(across));
 
   // Assemble rooms in plan coordinates (x along the hallway, z across).
-  auto add = [&](const std::string& type, IRect r, int parent, bool wide) {
-    plan.rooms.push_back({type, r, parent, wide});
-    return static_cast<int>(plan.rooms.size()) - 1;
-  };
-  add("hallway", {Ew, hz0, Ew + L, hz1}, -1, false);
+  plan_add_room(plan, "hallway", {Ew, hz0, Ew + L, hz1}, -1, false);
   auto add_column = [&](const Column& col, int x0) {
     int hub = -1;
     for (size_t k = 0; k < col.rooms.size(); ++k) {
       const LocalRoom& lr = col.rooms[k];
-      const int id =
-          add(lr.type, {x0 + lr.u0, lr.v0, x0 + lr.u1, lr.v1}, k == 0 ? 0 : hub, lr.wide);
+      const int id = plan_add_room(plan, lr.type, {x0 + lr.u0, lr.v0, x0 + lr.u1, lr.v1},
+                                   k == 0 ? 0 : hub, lr.wide);
       if (k == 0) hub = id;
     }
   };
   add_column(west, 0);
-  // Rows of rooms along a hallway: front edge at z = zfront, growing to -z (south) or +z.
   int connector = -1;
   auto add_zone = [&](const std::vector<Recipe>& zone, int x, int zfront, bool south, int D,
-                      int hall) -> bool {
-    for (const auto& rec : zone) {
-      const auto rooms = layout(rec, D);
-      if (rooms.empty()) return false;
-      int front = -1;
-      for (size_t k = 0; k < rooms.size(); ++k) {
-        const LocalRoom& lr = rooms[k];
-        IRect r;
-        r.x0 = x + lr.u0;
-        r.x1 = x + lr.u1;
-        if (south) {
-          r.z0 = zfront - lr.v1;
-          r.z1 = zfront - lr.v0;
-        } else {
-          r.z0 = zfront + lr.v0;
-          r.z1 = zfront + lr.v1;
-        }
-        const int id = add(lr.type, r, lr.parent < 0 ? hall : front, lr.wide);
-        if (k == 0) front = id;
-        if (lr.type == "hallway") connector = id;
-      }
-      x += rec.w;
-    }
-    return true;
+                      int hall) {
+    return plan_add_zone(plan, zone, x, zfront, south, D, hall, connector);
   };
   if (!add_zone(S, Ew, hz0, true, Ds, 0)) return false;
   if (twin) {
@@ -702,7 +757,8 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan, b
     if (L2 < c.w()) return false;
     const int preferred = Ew + L / 2 - L2 / 2 + irange(rng, -20, 20);
     const int xa = std::max(c.x1 - L2, std::min(c.x0, preferred));
-    const int h2 = add("hallway", {xa, Dcol, xa + L2, Dcol + wh2}, connector, false);
+    const int h2 =
+        plan_add_room(plan, "hallway", {xa, Dcol, xa + L2, Dcol + wh2}, connector, false);
     if (!add_zone(N, xa, Dcol + wh2, false, Dn, h2)) return false;
   } else if (!add_zone(N, Ew, hz1, false, Dn, 0)) {
     return false;
@@ -710,42 +766,11 @@ bool make_plan(Rng& rng, const HouseSettings& s, int target_rooms, Plan& plan, b
   if (!east.rooms.empty()) add_column(east, Ew + L);
   if (static_cast<int>(plan.rooms.size()) != target_rooms) return false;
 
-  // Variety: mirror and/or rotate the whole plan, then centre it on the origin.
-  IRect box = plan.rooms[0].r;
-  for (const auto& pr : plan.rooms) {
-    box.x0 = std::min(box.x0, pr.r.x0);
-    box.z0 = std::min(box.z0, pr.r.z0);
-    box.x1 = std::max(box.x1, pr.r.x1);
-    box.z1 = std::max(box.z1, pr.r.z1);
-  }
-  const bool flip_x = rng.bernoulli(0.5), flip_z = rng.bernoulli(0.5), swap_xz = rng.bernoulli(0.5);
-  const int cx = (box.x0 + box.x1) / 2, cz = (box.z0 + box.z1) / 2;
-  for (auto& pr : plan.rooms) {
-    IRect r{pr.r.x0 - cx, pr.r.z0 - cz, pr.r.x1 - cx, pr.r.z1 - cz};
-    if (flip_x) r = {-r.x1, r.z0, -r.x0, r.z1};
-    if (flip_z) r = {r.x0, -r.z1, r.x1, -r.z0};
-    if (swap_xz) r = {r.z0, r.x0, r.z1, r.x1};
-    pr.r = r;
-  }
+  mirror_and_centre_plan(rng, plan);
 
   if (upper)
     for (auto& pr : plan.rooms) pr.type = upper_storey_type(pr.type);
-  // Doors: the tree first, then extra doors between public rooms.
-  for (size_t i = 1; i < plan.rooms.size(); ++i) {
-    const PlanRoom& pr = plan.rooms[i];
-    const bool wide = pr.wide && public_room_type(plan.rooms[static_cast<size_t>(pr.parent)].type);
-    if (!add_door(rng, s, plan, static_cast<int>(i), pr.parent, wide, plan.doors)) return false;
-  }
-  for (size_t i = 0; i < plan.rooms.size(); ++i)
-    for (size_t j = i + 1; j < plan.rooms.size(); ++j) {
-      const double p = extra_door_probability(plan.rooms[i].type, plan.rooms[j].type);
-      if (p <= 0.0 || !shared_edge(plan.rooms[i].r, plan.rooms[j].r, nullptr)) continue;
-      bool linked = false;
-      for (const auto& d : plan.doors)
-        if (d.a == static_cast<int>(i) && d.b == static_cast<int>(j)) linked = true;
-      if (linked || !rng.bernoulli(p)) continue;
-      add_door(rng, s, plan, static_cast<int>(i), static_cast<int>(j), true, plan.doors);
-    }
+  if (!add_plan_doors(rng, s, plan)) return false;
   if (s.open_plan) open_public_rooms(rng, s, plan);
   if (s.max_detour > 0.f) close_plan_gaps(plan, 10);
   const float area = plan.area_m2();

@@ -30,7 +30,7 @@
 /// orientation" is 0 by construction here; the input is the agent's current heading in that frame
 /// (yaw / pi, in [-1, 1)).
 ///
-/// Model directory: model.pt (the weights, torch's serialisation) + model.json ("beyond-model/1":
+/// Model directory: model.pt (the weights, torch's serialisation) + model.pt.json ("beyond-model/1":
 /// kind "goal-net", the config, "sha256" of model.pt, and what the trainer adds: data, steps,
 /// seed, wall time, validation figures). load() checks the sha256 and the config.
 ///
@@ -152,10 +152,10 @@ class GoalNet {
   GoalNet(GoalNet&&) noexcept;
   GoalNet& operator=(GoalNet&&) noexcept;
 
-  /// Reads MODEL_DIR/model.json and MODEL_DIR/model.pt: InputError (naming the file) when either
+  /// Reads MODEL_DIR/model.pt.json and MODEL_DIR/model.pt: InputError (naming the file) when either
   /// is missing or unreadable, the card is not a goal-net card, or model.pt's sha256 differs.
   static GoalNet load(const fs::path& model_dir);
-  /// Writes MODEL_DIR/model.pt and model.json (atomically; `card` is merged into the card).
+  /// Writes MODEL_DIR/model.pt and model.pt.json (atomically; `card` is merged into the card).
   void save(const fs::path& model_dir, const json& card = json::object()) const;
 
   const GoalNetConfig& config() const;

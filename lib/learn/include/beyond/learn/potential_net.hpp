@@ -18,7 +18,7 @@
 /// Training target (PotentialSample): on the frontier cells of the map only, as PONI; here the
 /// target class's channel of each sample (the teacher knows that class's distances only).
 ///
-/// Model directory: model.pt + model.json (kind "potential-net", the config, sha256), as goal-net.
+/// Model directory: model.pt + model.pt.json (kind "potential-net", the config, sha256), as goal-net.
 #include <beyond/core/io.hpp>
 #include <beyond/learn/goal_net.hpp>
 
@@ -94,7 +94,7 @@ class PotentialNet {
   PotentialNet(PotentialNet&&) noexcept;
   PotentialNet& operator=(PotentialNet&&) noexcept;
 
-  /// Reads MODEL_DIR/model.json + model.pt (InputError naming the file: missing, not a
+  /// Reads MODEL_DIR/model.pt.json + model.pt (InputError naming the file: missing, not a
   /// potential-net card, sha256 mismatch, weights that do not fit the config).
   static PotentialNet load(const fs::path& model_dir);
   void save(const fs::path& model_dir, const json& card = json::object()) const;

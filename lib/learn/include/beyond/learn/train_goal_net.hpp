@@ -14,7 +14,7 @@
 /// Validation: the episodes whose seed is 0 mod 10 are held out (their round-0 samples), never
 /// trained on; validation loss and the mean goal error in metres are logged.
 ///
-/// Output directory OUT: model.pt + model.json (goal_net.hpp; the card adds data, rounds, steps,
+/// Output directory OUT: model.pt + model.pt.json (goal_net.hpp; the card adds data, rounds, steps,
 /// seed, threads, wall time, validation figures), train_log.jsonl (one line per log interval:
 /// step, round, loss, and val_loss / val_error_m when measured), loss.png/.svg (gnuplot; skipped
 /// with a warning when gnuplot is missing), rounds/<r>/ (the round's evaluator run and

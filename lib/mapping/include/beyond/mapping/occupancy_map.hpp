@@ -128,6 +128,17 @@ class OccupancyMap {
   int col_max() const { return col_max_; }
 
  private:
+  /// The free rays of one frame: the camera (x, z), its forward and right directions, the bins
+  /// over the horizontal angle (uniform in tan up to umax, else in the angle) and their scale.
+  struct FreeRayFan {
+    float camx, camz, fx, fz, rx, rz, umax, bin_scale;
+    int bins;
+    bool use_tan;
+  };
+  // The stages of update(), in order, after the points are binned.
+  void free_distances(int bins);
+  void cast_free_rays(const FreeRayFan& fan);
+  void mark_obstacles();
   void touch(int row, int col);
   void set_free(size_t idx);
   OccupancyConfig config_;
